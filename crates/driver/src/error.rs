@@ -1,0 +1,194 @@
+//! The one error type of the crate: a driver description that breaks a rule.
+
+use thiserror::Error;
+
+/// Why a table, a path, a controller or a driver was rejected by its constructor.
+///
+/// Every variant names the offending field and the rule it breaks, so the message can be
+/// shown to a user as it is. Field names are paths inside the description (`times_s[3]`,
+/// `points[12]`, `lookahead_min_m`); a caller that nests a description inside a larger one
+/// (a file layer naming the table `throttle`) prefixes them with [`DriverError::within`].
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DriverError {
+    /// A numeric field is out of its range (or not finite).
+    #[error("driver `{field}` = {value} must be {rule}")]
+    InvalidField {
+        /// Path of the field inside the description.
+        field: String,
+        /// The rejected value.
+        value: f64,
+        /// The rule, e.g. `finite and > 0`.
+        rule: String,
+    },
+    /// A list that needs at least `min` entries has fewer.
+    #[error("driver `{field}` has {count} entries but needs at least {min}")]
+    TooFew {
+        /// Path of the list.
+        field: String,
+        /// Entries given.
+        count: usize,
+        /// Entries needed.
+        min: usize,
+    },
+    /// Two lists that pair up entry by entry have different lengths.
+    #[error(
+        "driver `{field}` has {len} entries but `{other_field}` has {other_len}: \
+         they must have the same length"
+    )]
+    LengthMismatch {
+        /// Path of the list that was checked.
+        field: String,
+        /// Its length.
+        len: usize,
+        /// Path of the list it must match.
+        other_field: String,
+        /// That list's length.
+        other_len: usize,
+    },
+    /// An entry of a list that must be strictly increasing is not above its predecessor.
+    #[error(
+        "driver `{field}[{index}]` = {value} must be > `{field}[{prev_index}]` = {previous} \
+         (strictly increasing)",
+        prev_index = index - 1
+    )]
+    NotIncreasing {
+        /// Path of the list.
+        field: String,
+        /// Index of the offending entry (at least 1).
+        index: usize,
+        /// The offending entry.
+        value: f64,
+        /// The entry before it.
+        previous: f64,
+    },
+}
+
+impl DriverError {
+    /// The path of the offending field, as named in the message.
+    #[must_use]
+    pub fn field(&self) -> &str {
+        match self {
+            Self::InvalidField { field, .. }
+            | Self::TooFew { field, .. }
+            | Self::LengthMismatch { field, .. }
+            | Self::NotIncreasing { field, .. } => field,
+        }
+    }
+
+    /// The same error with every field path prefixed by `prefix` and a dot
+    /// (`times_s[3]` within `throttle` becomes `throttle.times_s[3]`).
+    #[must_use]
+    pub fn within(self, prefix: &str) -> Self {
+        let join = |field: String| format!("{prefix}.{field}");
+        match self {
+            Self::InvalidField { field, value, rule } => Self::InvalidField {
+                field: join(field),
+                value,
+                rule,
+            },
+            Self::TooFew { field, count, min } => Self::TooFew {
+                field: join(field),
+                count,
+                min,
+            },
+            Self::LengthMismatch {
+                field,
+                len,
+                other_field,
+                other_len,
+            } => Self::LengthMismatch {
+                field: join(field),
+                len,
+                other_field: join(other_field),
+                other_len,
+            },
+            Self::NotIncreasing {
+                field,
+                index,
+                value,
+                previous,
+            } => Self::NotIncreasing {
+                field: join(field),
+                index,
+                value,
+                previous,
+            },
+        }
+    }
+}
+
+/// Checks `ok`; on failure builds the [`DriverError::InvalidField`] for `field` and `rule`.
+pub(crate) fn require(ok: bool, field: &str, value: f64, rule: &str) -> Result<(), DriverError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(DriverError::InvalidField {
+            field: field.to_owned(),
+            value,
+            rule: rule.to_owned(),
+        })
+    }
+}
+
+/// `value` finite.
+pub(crate) fn require_finite(field: &str, value: f64) -> Result<(), DriverError> {
+    require(value.is_finite(), field, value, "finite")
+}
+
+/// `value` finite and strictly positive.
+pub(crate) fn require_positive(field: &str, value: f64) -> Result<(), DriverError> {
+    require(
+        value.is_finite() && value > 0.0,
+        field,
+        value,
+        "finite and > 0",
+    )
+}
+
+/// `value` finite and not negative.
+pub(crate) fn require_non_negative(field: &str, value: f64) -> Result<(), DriverError> {
+    require(
+        value.is_finite() && value >= 0.0,
+        field,
+        value,
+        "finite and >= 0",
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_name_field_value_and_rule() {
+        let e = require_positive("radius_m", -2.0).unwrap_err();
+        assert_eq!(e.field(), "radius_m");
+        assert_eq!(
+            e.to_string(),
+            "driver `radius_m` = -2 must be finite and > 0"
+        );
+        let e = DriverError::NotIncreasing {
+            field: "times_s".into(),
+            index: 3,
+            value: 1.0,
+            previous: 1.5,
+        };
+        assert_eq!(
+            e.to_string(),
+            "driver `times_s[3]` = 1 must be > `times_s[2]` = 1.5 (strictly increasing)"
+        );
+    }
+
+    #[test]
+    fn within_prefixes_every_path() {
+        let e = DriverError::LengthMismatch {
+            field: "values".into(),
+            len: 2,
+            other_field: "times_s".into(),
+            other_len: 3,
+        }
+        .within("brake");
+        assert_eq!(e.field(), "brake.values");
+        assert!(e.to_string().contains("`brake.times_s` has 3"));
+    }
+}

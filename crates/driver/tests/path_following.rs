@@ -1,0 +1,292 @@
+//! Pure pursuit with its default parameters on a kinematic bicycle, referred to the rear
+//! axle like the follower: `ẋ = v cos ψ`, `ẏ = v sin ψ`, `ψ̇ = v tan(δ) / L`, with
+//! `δ = steering-wheel angle / ratio`, L = 2.9 m, ratio 16, 1 ms explicit Euler steps.
+//!
+//! Checked: convergence onto a straight lane from a 1 m offset, the steady offset on a
+//! 100 m circle, the ISO 3888-1 double lane change at 60 km/h with the whole [`Driver`]
+//! (speed hold included) without touching a cone line, and braking in a turn.
+
+use airride_driver::{
+    DoubleLaneChangeParams, Driver, DriverInputs, Gate, LateralControl, LongitudinalControl, Path,
+    PathCursor, PurePursuit, PurePursuitParams, SpeedController, SpeedControllerParams, TimeTable,
+    Turn, VehicleObservation, iso3888_1_double_lane_change, ramp,
+};
+
+const DT: f64 = 0.001;
+const WHEELBASE_M: f64 = 2.9;
+const RATIO: f64 = 16.0;
+/// Body of the test car: 1.85 m wide, 0.95 m ahead of the front axle, 1.05 m behind the
+/// rear axle (4.9 m long).
+const WIDTH_M: f64 = 1.85;
+const FRONT_OVERHANG_M: f64 = 0.95;
+const REAR_OVERHANG_M: f64 = 1.05;
+
+/// Rear-axle kinematic bicycle.
+#[derive(Clone, Copy)]
+struct Car {
+    x: f64,
+    y: f64,
+    yaw: f64,
+    v: f64,
+}
+
+impl Car {
+    fn step(&mut self, steering_wheel_rad: f64, accel_mps2: f64) {
+        let road_wheel = steering_wheel_rad / RATIO;
+        self.x += self.v * self.yaw.cos() * DT;
+        self.y += self.v * self.yaw.sin() * DT;
+        self.yaw += self.v / WHEELBASE_M * road_wheel.tan() * DT;
+        self.v = (self.v + accel_mps2 * DT).max(0.0);
+    }
+
+    fn observe(&self, time_s: f64) -> VehicleObservation {
+        VehicleObservation {
+            time_s,
+            rear_axle_position_xy_m: [self.x, self.y],
+            yaw_rad: self.yaw,
+            forward_speed_mps: self.v,
+            yaw_rate_radps: 0.0,
+        }
+    }
+
+    /// The body's corners in the world, m.
+    fn corners(&self) -> [[f64; 2]; 4] {
+        let (s, c) = self.yaw.sin_cos();
+        let front = WHEELBASE_M + FRONT_OVERHANG_M;
+        let half = 0.5 * WIDTH_M;
+        [
+            (front, half),
+            (front, -half),
+            (-REAR_OVERHANG_M, -half),
+            (-REAR_OVERHANG_M, half),
+        ]
+        .map(|(lx, ly)| [self.x + c * lx - s * ly, self.y + s * lx + c * ly])
+    }
+
+    /// Whether the world point `p` is inside the body rectangle.
+    fn body_contains(&self, p: [f64; 2]) -> bool {
+        let (s, c) = self.yaw.sin_cos();
+        let (dx, dy) = (p[0] - self.x, p[1] - self.y);
+        let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
+        (-REAR_OVERHANG_M..=WHEELBASE_M + FRONT_OVERHANG_M).contains(&lx)
+            && ly.abs() <= 0.5 * WIDTH_M
+    }
+}
+
+fn follower() -> PurePursuit {
+    PurePursuit::new(PurePursuitParams::new(WHEELBASE_M, RATIO)).unwrap()
+}
+
+/// Drives `car` along `path` at constant speed for `secs`, calling `each` after every step
+/// with the car and the path offset of its rear axle.
+fn follow(path: &Path, car: &mut Car, secs: f64, mut each: impl FnMut(&Car, f64)) {
+    let driver = Driver::new(
+        LateralControl::FollowPath {
+            path: path.clone(),
+            follower: follower(),
+        },
+        LongitudinalControl::OpenLoop {
+            throttle: TimeTable::constant(0.0).unwrap(),
+            brake: TimeTable::constant(0.0).unwrap(),
+        },
+    )
+    .unwrap();
+    let mut state = driver.initial_state();
+    let mut cursor = PathCursor::default();
+    for k in 0..(secs / DT).round() as usize {
+        let inputs = driver.update(&mut state, &car.observe(k as f64 * DT), DT);
+        car.step(inputs.steering_wheel_rad, 0.0);
+        let (offset, _, _) = path.lateral_offset_and_heading([car.x, car.y], &mut cursor);
+        each(car, offset);
+    }
+}
+
+#[test]
+fn converges_onto_a_straight_lane_from_one_metre() {
+    let path = Path::line([0.0, 0.0], 0.0).unwrap();
+    let mut car = Car {
+        x: 0.0,
+        y: 1.0,
+        yaw: 0.0,
+        v: 20.0,
+    };
+    let mut worst_after_50_m = 0.0_f64;
+    let mut undershoot = 0.0_f64;
+    follow(&path, &mut car, 15.0, |car, offset| {
+        if car.x >= 50.0 {
+            worst_after_50_m = worst_after_50_m.max(offset.abs());
+        }
+        undershoot = undershoot.min(offset);
+    });
+    // Look-ahead 12 m at 20 m/s: ωn = √2 v/l_d = 2.4 rad/s, ζ = 0.71 before the 0.1 s lag.
+    // Measured: 3.6 mm at most from x = 50 m on, undershoot 5.6 cm, 5e-14 m at the end.
+    assert!(worst_after_50_m < 0.01, "{worst_after_50_m}");
+    assert!(undershoot > -0.1, "{undershoot}");
+    assert!(car.y.abs() < 1e-4 && car.yaw.abs() < 1e-4);
+}
+
+#[test]
+fn holds_a_100_m_circle() {
+    let r = 100.0;
+    let path = Path::circle([0.0, r], r, Turn::Left).unwrap();
+    // Start 1 m outside the circle, heading along it.
+    let mut car = Car {
+        x: 0.0,
+        y: -1.0,
+        yaw: 0.0,
+        v: 20.0,
+    };
+    let mut worst_steady = 0.0_f64;
+    let mut k = 0;
+    follow(&path, &mut car, 40.0, |_, offset| {
+        k += 1;
+        if k > 10_000 {
+            worst_steady = worst_steady.max(offset.abs());
+        }
+    });
+    // The law gives the circle's curvature exactly; what remains is the plant's Euler
+    // integration. Measured: 1.2 mm from 10 s on (almost 1.3 laps).
+    assert!(worst_steady < 0.01, "{worst_steady}");
+}
+
+/// Margin of the body inside `gate` at this step (m, negative when outside), or `None` when
+/// no corner is between the gate's entry and exit.
+fn corner_margin(car: &Car, gate: &Gate) -> Option<f64> {
+    car.corners()
+        .iter()
+        .filter(|p| (gate.entry_x_m..=gate.exit_x_m).contains(&p[0]))
+        .map(|p| (gate.left_y_m - p[1]).min(p[1] - gate.right_y_m))
+        .reduce(f64::min)
+}
+
+#[test]
+fn drives_the_iso_3888_1_double_lane_change_at_60_kmh() {
+    let v = 60.0 / 3.6;
+    let dlc = iso3888_1_double_lane_change(&DoubleLaneChangeParams::new(WIDTH_M)).unwrap();
+    let speed = SpeedController::new(
+        TimeTable::constant(v).unwrap(),
+        SpeedControllerParams::default(),
+    )
+    .unwrap();
+    let driver = Driver::new(
+        LateralControl::FollowPath {
+            path: dlc.path().clone(),
+            follower: follower(),
+        },
+        LongitudinalControl::HoldSpeed {
+            speed,
+            brake_override: None,
+        },
+    )
+    .unwrap();
+    let cones: Vec<[f64; 2]> = dlc
+        .gates()
+        .iter()
+        .flat_map(|g| g.cone_positions(0.5))
+        .collect();
+    let mut car = Car {
+        x: -50.0,
+        y: 0.0,
+        yaw: 0.0,
+        v,
+    };
+    let mut state = driver.initial_state();
+    let mut margins = [f64::INFINITY; 3];
+    let mut cones_hit = 0;
+    let mut worst_speed_error = 0.0_f64;
+    let mut peak_steering = 0.0_f64;
+    let mut t = 0.0;
+    while car.x - REAR_OVERHANG_M < dlc.exit_x_m() + 1.0 {
+        let inputs = driver.update(&mut state, &car.observe(t), DT);
+        // Point-mass longitudinal plant of the speed-hold test: 15 kN drive, 1 g brake.
+        let drag = 0.012 * 9.81 + 0.5 * 1.2 * 0.7 * car.v * car.v / 2300.0;
+        car.step(
+            inputs.steering_wheel_rad,
+            inputs.throttle * 15_000.0 / 2300.0 - inputs.brake * 9.81 - drag,
+        );
+        t += DT;
+        for (margin, gate) in margins.iter_mut().zip(dlc.gates()) {
+            if let Some(m) = corner_margin(&car, gate) {
+                *margin = margin.min(m);
+            }
+        }
+        cones_hit += cones.iter().filter(|&&c| car.body_contains(c)).count();
+        worst_speed_error = worst_speed_error.max((car.v - v).abs());
+        peak_steering = peak_steering.max(inputs.steering_wheel_rad.abs());
+        assert!(t < 30.0, "the car did not reach the exit");
+    }
+    // Every corner of the body stays between the cone lines of sections 1, 3 and 5, and no
+    // cone (every 0.5 m along each line) is ever inside the body. The lanes leave
+    // 0.22 m, 0.31 m and 0.40 m each side of a centred 1.85 m car. Measured margins: 0.149,
+    // 0.164 and 0.236 m; peak steering-wheel angle 0.652 rad (37°); speed within 0.119 m/s.
+    for (margin, gate) in margins.iter().zip(dlc.gates()) {
+        assert!(*margin > 0.1, "section {}: margin {margin} m", gate.section);
+    }
+    assert_eq!(cones_hit, 0);
+    assert!(worst_speed_error < 0.2, "{worst_speed_error}");
+    assert!(peak_steering < 1.0, "{peak_steering}");
+}
+
+#[test]
+fn brakes_in_a_turn_while_following_the_circle() {
+    // 20 m/s on a 100 m left circle (4 m/s²) under speed hold; from 8 s the brake override
+    // lifts off the throttle and brakes to 0.4 (≈ 3.9 m/s²) in 0.2 s, while pure pursuit
+    // keeps following the circle.
+    let r = 100.0;
+    let path = Path::circle([0.0, r], r, Turn::Left).unwrap();
+    let speed = SpeedController::new(
+        TimeTable::constant(20.0).unwrap(),
+        SpeedControllerParams::default(),
+    )
+    .unwrap();
+    let driver = Driver::new(
+        LateralControl::FollowPath {
+            path: path.clone(),
+            follower: follower(),
+        },
+        LongitudinalControl::HoldSpeed {
+            speed,
+            brake_override: Some(ramp(8.0, 0.2, 0.0, 0.4).unwrap()),
+        },
+    )
+    .unwrap();
+    let mut car = Car {
+        x: 0.0,
+        y: 0.0,
+        yaw: 0.0,
+        v: 20.0,
+    };
+    let mut state = driver.initial_state();
+    let mut cursor = PathCursor::default();
+    let mut worst_offset = 0.0_f64;
+    let mut before = DriverInputs::default();
+    let mut v_at = [0.0; 2];
+    for k in 0..12_000 {
+        let t = k as f64 * DT;
+        let inputs = driver.update(&mut state, &car.observe(t), DT);
+        let drag = 0.012 * 9.81 + 0.5 * 1.2 * 0.7 * car.v * car.v / 2300.0;
+        car.step(
+            inputs.steering_wheel_rad,
+            inputs.throttle * 15_000.0 / 2300.0 - inputs.brake * 9.81 - drag,
+        );
+        let (offset, _, _) = path.lateral_offset_and_heading([car.x, car.y], &mut cursor);
+        worst_offset = worst_offset.max(offset.abs());
+        if k == 7_999 {
+            before = inputs;
+        }
+        if k == 9_000 {
+            v_at[0] = car.v;
+        }
+        if k == 11_000 {
+            v_at[1] = car.v;
+        }
+    }
+    // Before the switch: holding 20 m/s takes a little throttle and no brake.
+    assert!(before.throttle > 0.0 && before.throttle < 0.1 && before.brake == 0.0);
+    // Braking: 0.4 g plus about 0.15 m/s² of resistance. Measured: 4.070 m/s² between 9 s
+    // and 11 s (16.27 to 8.13 m/s).
+    let decel = (v_at[0] - v_at[1]) / 2.0;
+    assert!((decel - (0.4 * 9.81 + 0.15)).abs() < 0.05, "{decel}");
+    // Measured: the rear axle stays within 1.3 mm of the circle throughout.
+    assert!(worst_offset < 0.01, "{worst_offset}");
+}

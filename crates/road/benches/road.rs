@@ -1,0 +1,45 @@
+//! One contact query (`Road::contact_below`) on each surface kind.
+
+use std::hint::black_box;
+
+use airride_road::{
+    FlatRoadDesc, Iso8608Class, Iso8608RoadDesc, Obstacle, ObstacleRoadDesc, Road, RoadDesc,
+    TrackSelection, Vector,
+};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn roads() -> Vec<(&'static str, Road)> {
+    let flat = RoadDesc::Flat(FlatRoadDesc::default());
+    let obstacles = RoadDesc::Obstacles(ObstacleRoadDesc {
+        obstacles: (0..20)
+            .map(|k| Obstacle::cosine_bump(TrackSelection::Left, 5.0 * f64::from(k), 0.5, 0.05))
+            .collect(),
+        ..Default::default()
+    });
+    let random = RoadDesc::Iso8608(Iso8608RoadDesc {
+        class: Iso8608Class::C,
+        length_m: 1000.0,
+        ..Default::default()
+    });
+    vec![
+        ("flat", Road::new(&flat).expect("valid")),
+        ("obstacles", Road::new(&obstacles).expect("valid")),
+        ("iso8608_1km", Road::new(&random).expect("valid")),
+    ]
+}
+
+fn contact(c: &mut Criterion) {
+    for (name, road) in roads() {
+        // Walk the wheel along the left track so every query hits a different cell.
+        let mut x = 0.0_f64;
+        c.bench_function(&format!("contact_below/{name}"), |b| {
+            b.iter(|| {
+                x = if x > 99.0 { 0.0 } else { x + 0.0137 };
+                black_box(&road).contact_below(black_box(Vector::new(x, 0.8, 0.3)), 0.5)
+            });
+        });
+    }
+}
+
+criterion_group!(benches, contact);
+criterion_main!(benches);

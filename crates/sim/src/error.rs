@@ -1,0 +1,38 @@
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+use crate::corner::Corner;
+
+/// Why a run could not be built or could not go on.
+#[derive(Debug, Error)]
+pub enum SimError {
+    /// A vehicle or scenario file is wrong.
+    #[error(transparent)]
+    Spec(#[from] airride_spec::SpecError),
+    /// The URDF could not be read or does not describe a car the vehicle file can drive.
+    #[error("{}: {message}", path.display())]
+    Urdf {
+        /// The URDF file.
+        path: PathBuf,
+        /// What is wrong, naming the link or joint.
+        message: String,
+    },
+    /// A quantity became non-finite or left its physical range: the run stopped.
+    #[error(
+        "the run diverged at t = {time_s:.4} s in stage `{stage}`{}: {quantity} = {value}",
+        corner.map(|c| format!(" at corner {c}")).unwrap_or_default()
+    )]
+    Diverged {
+        /// Simulated time of the step.
+        time_s: f64,
+        /// The pipeline stage that produced the value.
+        stage: &'static str,
+        /// The corner, if the quantity belongs to one.
+        corner: Option<Corner>,
+        /// What went bad.
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}

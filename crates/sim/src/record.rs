@@ -1,0 +1,88 @@
+//! What one step leaves for recorders: every quantity a user plots, already computed by the
+//! stages (recorders never recompute physics).
+
+use crate::corner::PerCorner;
+use crate::sensors::SensorReadings;
+
+/// One corner's record.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CornerRecord {
+    /// Stroke [m], positive in compression.
+    pub stroke_m: f64,
+    /// Stroke rate [m/s].
+    pub stroke_rate_mps: f64,
+    /// Air-spring force [N], positive pushing apart.
+    pub spring_force_n: f64,
+    /// Damper force [N].
+    pub damper_force_n: f64,
+    /// End-stop force [N].
+    pub end_stop_force_n: f64,
+    /// Main-chamber pressure, absolute [Pa].
+    pub p_main_pa: f64,
+    /// Auxiliary-chamber pressure, absolute [Pa].
+    pub p_aux_pa: f64,
+    /// Valve command: true for open.
+    pub valve_open: bool,
+    /// Tire force along the wheel heading [N].
+    pub tire_fx_n: f64,
+    /// Tire force to the wheel's left [N].
+    pub tire_fy_n: f64,
+    /// Tire vertical load [N].
+    pub tire_fz_n: f64,
+    /// Tire slip ratio used.
+    pub slip_ratio: f64,
+    /// Tire slip angle used [rad].
+    pub slip_angle_rad: f64,
+    /// Road-wheel steer angle [rad].
+    pub steer_rad: f64,
+    /// Wheel spin rate [rad/s].
+    pub wheel_spin_radps: f64,
+    /// Drive torque on the wheel [N m].
+    pub drive_torque_nm: f64,
+    /// Brake torque capacity [N m].
+    pub brake_torque_nm: f64,
+    /// Contact point in the world [m].
+    pub contact_point_m: [f64; 3],
+    /// Wheel centre in the world [m].
+    pub wheel_centre_m: [f64; 3],
+}
+
+/// One step's record: the state at `time_s` (after the step) and the inputs and forces that
+/// acted during it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepRecord {
+    /// Simulated time at the end of the step [s].
+    pub time_s: f64,
+    /// Sprung CoG in the world [m].
+    pub position_m: [f64; 3],
+    /// CoG velocity, yaw-aligned horizontal frame: forward, left [m/s].
+    pub vx_mps: f64,
+    /// See `vx_mps`.
+    pub vy_mps: f64,
+    /// Yaw rate [rad/s].
+    pub yaw_rate_radps: f64,
+    /// Roll [rad], positive right side down.
+    pub roll_rad: f64,
+    /// Pitch [rad], positive nose down.
+    pub pitch_rad: f64,
+    /// Yaw [rad], positive turning left.
+    pub yaw_rad: f64,
+    /// CoG acceleration in the yaw-aligned horizontal frame, without gravity [m/s²].
+    pub ax_mps2: f64,
+    /// See `ax_mps2`.
+    pub ay_mps2: f64,
+    /// Vertical CoG acceleration, without gravity [m/s²].
+    pub az_mps2: f64,
+    /// Steering-wheel angle [rad].
+    pub steering_wheel_rad: f64,
+    /// Mean front road-wheel angle [rad].
+    pub steer_rad: f64,
+    /// Throttle pedal [0, 1].
+    pub throttle: f64,
+    /// Brake pedal [0, 1].
+    pub brake: f64,
+    /// Per corner.
+    pub corners: PerCorner<CornerRecord>,
+    /// What the ECU read at the end of the step.
+    pub sensors: SensorReadings,
+}

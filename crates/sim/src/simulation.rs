@@ -1,0 +1,431 @@
+//! The step: a list of stages, each in its own file, called in order.
+
+use std::sync::Arc;
+
+use airride_driver::{DriverInputs, DriverState, VehicleObservation};
+use airride_spring::{AirSpringState, StrutForces};
+use airride_tire::TireState;
+use rapier3d_f64::glamx::{DQuat, DVec3};
+
+use crate::articulation::Transform;
+use crate::corner::{Corner, PerCorner};
+use crate::error::SimError;
+use crate::kinematics::Kinematics;
+use crate::physics::Physics;
+use crate::powertrain::{WheelTorques, steer_angles, wheel_torques};
+use crate::record::{CornerRecord, StepRecord};
+use crate::run::RunModel;
+use crate::sensors::{SensorReadings, SensorState};
+use crate::suspension::strut_forces;
+use crate::tires::{TireContact, tire_forces};
+use crate::vehicle::GRAVITY_MPS2;
+
+/// The stages of one step, in order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// The driver and the valve controller.
+    DriverAndControl,
+    /// Air springs, dampers, end stops.
+    Struts,
+    /// Road contact and tire forces.
+    Tires,
+    /// Powertrain, steering and applying the forces to the multibody.
+    Apply,
+    /// rapier's multibody step.
+    Integrate,
+    /// Kinematics and sensors after the step.
+    Sense,
+    /// Checks for divergence and the step record.
+    Record,
+}
+
+impl Stage {
+    /// All stages, in order.
+    pub const ALL: [Stage; 7] = [
+        Stage::DriverAndControl,
+        Stage::Struts,
+        Stage::Tires,
+        Stage::Apply,
+        Stage::Integrate,
+        Stage::Sense,
+        Stage::Record,
+    ];
+}
+
+/// Told when each stage of a step ends.
+pub trait StageClock {
+    /// A step starts.
+    fn start(&mut self) {}
+    /// `stage` has just ended.
+    fn lap(&mut self, stage: Stage);
+}
+
+/// The clock of ordinary runs: does nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoClock;
+
+impl StageClock for NoClock {
+    #[inline(always)]
+    fn lap(&mut self, _stage: Stage) {}
+}
+
+/// A running simulation: the immutable run model and everything that advances in time.
+#[derive(Debug)]
+pub struct Simulation {
+    run: Arc<RunModel>,
+    physics: Physics,
+    kin: Kinematics,
+    springs: PerCorner<AirSpringState>,
+    tires: PerCorner<TireState>,
+    driver: DriverState,
+    sensors: SensorState,
+    readings: SensorReadings,
+    cog_velocity_prev: DVec3,
+    time_s: f64,
+    steps_done: u64,
+    steps_total: u64,
+    record: StepRecord,
+}
+
+impl Simulation {
+    /// Places the car at rest on its springs at the scenario's start, rolling at the initial
+    /// speed.
+    pub fn new(run: Arc<RunModel>) -> Result<Self, SimError> {
+        let vehicle = &run.vehicle;
+        let init = run.initial;
+        let ground_m = run
+            .road
+            .height_m(init.position_xy_m[0], init.position_xy_m[1])
+            .unwrap_or(0.0);
+        let cog = DVec3::new(
+            init.position_xy_m[0],
+            init.position_xy_m[1],
+            ground_m + vehicle.design_cog_height_m,
+        );
+        let yaw = DQuat::from_rotation_z(init.yaw_rad);
+        let com = vehicle.articulation.links[vehicle.chassis_link].com_in_link;
+        let world_from_root = Transform {
+            translation: cog - yaw * com,
+            rotation: yaw,
+        };
+        let mut physics = Physics::build(
+            &vehicle.articulation,
+            world_from_root,
+            run.step_secs,
+            GRAVITY_MPS2,
+        );
+
+        // Rolling start: the body at the initial speed, each wheel spinning at the tire's
+        // effective rolling radius under its static load.
+        let velocity = yaw * DVec3::new(init.speed_mps, 0.0, init.vertical_velocity_mps);
+        {
+            let rolling_radius = |c: Corner| {
+                let deflection =
+                    vehicle.static_tire_load_n[c] / vehicle.tire.vertical_stiffness_n_per_m;
+                airride_tire::effective_rolling_radius_m(&vehicle.tire, deflection)
+            };
+            let spins: Vec<(usize, f64)> = Corner::ALL
+                .iter()
+                .filter_map(|&c| {
+                    physics.joint_dofs[vehicle.corners[c].spin_joint]
+                        .map(|dof| (dof, init.speed_mps / rolling_radius(c)))
+                })
+                .collect();
+            let mut gv = physics.multibody_mut().generalized_velocity_mut();
+            gv[0] = velocity.x;
+            gv[1] = velocity.y;
+            gv[2] = velocity.z;
+            for (dof, spin) in spins {
+                gv[dof] = spin;
+            }
+        }
+        let mut kin = Kinematics::new(vehicle);
+        kin.update(vehicle, &physics);
+        let valve_open = run.valves.initial_open();
+        let springs = PerCorner::from_fn(|c| vehicle.struts[c].spring.static_state(valve_open[c]));
+        let sensors = SensorState::new(vehicle, &kin, run.seed);
+        let steps_total = (run.duration_secs / run.step_secs).round() as u64;
+        let driver = run.driver.initial_state();
+        let mut sim = Self {
+            cog_velocity_prev: kin.cog_velocity,
+            run,
+            physics,
+            kin,
+            springs,
+            tires: PerCorner::default(),
+            driver,
+            sensors,
+            readings: SensorReadings::default(),
+            time_s: 0.0,
+            steps_done: 0,
+            steps_total,
+            record: StepRecord::default(),
+        };
+        sim.readings = sim
+            .sensors
+            .read(&sim.run.vehicle, &sim.kin, 0.0, 0.0, sim.run.step_secs);
+        Ok(sim)
+    }
+
+    /// The run this simulation executes.
+    pub fn run_model(&self) -> &Arc<RunModel> {
+        &self.run
+    }
+
+    /// Simulated time [s].
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    /// Steps taken, and steps in the whole run.
+    pub fn progress(&self) -> (u64, u64) {
+        (self.steps_done, self.steps_total)
+    }
+
+    /// Whether the scenario's duration has been simulated.
+    pub fn is_finished(&self) -> bool {
+        self.steps_done >= self.steps_total
+    }
+
+    /// The current kinematics.
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kin
+    }
+
+    /// The air springs' states.
+    pub fn springs(&self) -> &PerCorner<AirSpringState> {
+        &self.springs
+    }
+
+    /// The last step's record.
+    pub fn record(&self) -> &StepRecord {
+        &self.record
+    }
+
+    /// Advances one step and returns its record.
+    pub fn step(&mut self) -> Result<&StepRecord, SimError> {
+        self.step_with(&mut NoClock)
+    }
+
+    /// [`Simulation::step`], reporting the end of each stage to `clock` (for profiling; the
+    /// physics is the same whatever the clock).
+    pub fn step_with(&mut self, clock: &mut impl StageClock) -> Result<&StepRecord, SimError> {
+        let dt = self.physics.dt_secs();
+        let run = Arc::clone(&self.run);
+        let vehicle = &run.vehicle;
+        clock.start();
+
+        // Driver: sees the car as a driver would.
+        let observation = self.observation();
+        let inputs = run.driver.update(&mut self.driver, &observation, dt);
+        // Control: the valve commands, from the ECU's readings only.
+        let valve_open = run.valves.command(&self.readings);
+        clock.lap(Stage::DriverAndControl);
+        // Struts: valve and air transfer at this stroke, then spring, damper and stops.
+        let struts = strut_forces(vehicle, &self.kin, &mut self.springs, &valve_open, dt);
+        clock.lap(Stage::Struts);
+        // Tires: road contact and forces.
+        let tires = tire_forces(vehicle, &run.road, &self.kin, &mut self.tires, dt);
+        clock.lap(Stage::Tires);
+        // Powertrain and steering.
+        let wheel_speed = PerCorner::from_fn(|c| self.kin.corners[c].wheel_spin_radps);
+        let torques = wheel_torques(vehicle, inputs.throttle, inputs.brake, &wheel_speed);
+        let steer = steer_angles(vehicle, inputs.steering_wheel_rad);
+        // Apply every force to the multibody.
+        self.apply(&struts, &tires, &torques, &steer);
+        clock.lap(Stage::Apply);
+        // Integrate.
+        self.physics.step();
+        self.time_s = (self.steps_done + 1) as f64 * dt;
+        self.steps_done += 1;
+        clock.lap(Stage::Integrate);
+        // Sense the new state.
+        self.kin.update(vehicle, &self.physics);
+        self.readings = self.sensors.read(
+            vehicle,
+            &self.kin,
+            inputs.steering_wheel_rad,
+            self.time_s,
+            dt,
+        );
+        clock.lap(Stage::Sense);
+        self.check(&struts, &tires)?;
+        self.write_record(&inputs, &valve_open, &struts, &tires, &torques);
+        clock.lap(Stage::Record);
+        Ok(&self.record)
+    }
+
+    fn observation(&self) -> VehicleObservation {
+        let vehicle = &self.run.vehicle;
+        let rear_axle = self.kin.cog + self.kin.chassis_rotation * vehicle.rear_axle_in_chassis();
+        let (_, _, yaw) = self.kin.roll_pitch_yaw();
+        let heading = DVec3::new(yaw.cos(), yaw.sin(), 0.0);
+        VehicleObservation {
+            time_s: self.time_s,
+            rear_axle_position_xy_m: [rear_axle.x, rear_axle.y],
+            yaw_rad: yaw,
+            forward_speed_mps: self.kin.cog_velocity.dot(heading),
+            yaw_rate_radps: self.kin.chassis_angular_velocity.z,
+        }
+    }
+
+    fn apply(
+        &mut self,
+        struts: &PerCorner<StrutForces>,
+        tires: &PerCorner<TireContact>,
+        torques: &WheelTorques,
+        steer: &PerCorner<f64>,
+    ) {
+        let vehicle = &self.run.vehicle;
+        let physics = &mut self.physics;
+        physics.reset_forces();
+        let chassis = physics.link_bodies[vehicle.chassis_link];
+        for c in Corner::ALL {
+            let layout = &vehicle.corners[c];
+            let k = &self.kin.corners[c];
+            // Strut: equal and opposite along the strut axis at the joint point.
+            let strut = struts[c].total_n() * k.strut_axis;
+            physics.bodies[chassis].add_force_at_point(strut, k.strut_point, true);
+            let carrier = physics.link_bodies[layout.carrier_link];
+            physics.bodies[carrier].add_force_at_point(-strut, k.strut_point, true);
+            // Tire: at the contact point, plus the rolling-resistance moment.
+            let wheel = physics.link_bodies[layout.wheel_link];
+            let tire = &tires[c];
+            physics.bodies[wheel].add_force_at_point(tire.force, tire.point, true);
+            // Drive: on the wheel about its axle, reaction on the part it spins on.
+            let drive = torques.drive_nm[c] * k.wheel_axis;
+            physics.bodies[wheel].add_torque(tire.moment + drive, true);
+            let hub = physics.link_bodies[layout.knuckle_link.unwrap_or(layout.carrier_link)];
+            physics.bodies[hub].add_torque(-drive, true);
+        }
+        // Brakes: dry friction on the spin joints. Steering: the knuckles follow the target.
+        for c in Corner::ALL {
+            let layout = &vehicle.corners[c];
+            physics.set_joint_friction(layout.spin_joint, torques.brake_nm[c]);
+            if let Some(j) = layout.steering_joint {
+                physics.set_joint_target(j, steer[c]);
+            }
+        }
+    }
+
+    fn check(
+        &self,
+        struts: &PerCorner<StrutForces>,
+        tires: &PerCorner<TireContact>,
+    ) -> Result<(), SimError> {
+        let t = self.time_s;
+        let bad = |stage, corner, quantity, value: f64| SimError::Diverged {
+            time_s: t,
+            stage,
+            corner,
+            quantity,
+            value,
+        };
+        let k = &self.kin;
+        for (q, v) in [("CoG x", k.cog.x), ("CoG y", k.cog.y), ("CoG z", k.cog.z)] {
+            if !v.is_finite() {
+                return Err(bad("integrate", None, q, v));
+            }
+        }
+        let speed = k.cog_velocity.length();
+        if !(speed.is_finite() && speed < 500.0) {
+            return Err(bad("integrate", None, "CoG speed [m/s]", speed));
+        }
+        let rate = k.chassis_angular_velocity.length();
+        if !(rate.is_finite() && rate < 100.0) {
+            return Err(bad("integrate", None, "chassis angular rate [rad/s]", rate));
+        }
+        for c in Corner::ALL {
+            let kc = &k.corners[c];
+            let (lo, hi) = self.run.vehicle.corners[c].travel_m;
+            let margin = 0.05;
+            if !(kc.stroke_m.is_finite() && kc.stroke_m > lo - margin && kc.stroke_m < hi + margin)
+            {
+                return Err(bad("integrate", Some(c), "stroke [m]", kc.stroke_m));
+            }
+            if !kc.wheel_spin_radps.is_finite() {
+                return Err(bad(
+                    "integrate",
+                    Some(c),
+                    "wheel spin [rad/s]",
+                    kc.wheel_spin_radps,
+                ));
+            }
+            let s = struts[c].total_n();
+            if !s.is_finite() {
+                return Err(bad("struts", Some(c), "strut force [N]", s));
+            }
+            let f = tires[c].force;
+            if !f.is_finite() {
+                return Err(bad("tires", Some(c), "tire force [N]", f.length()));
+            }
+        }
+        Ok(())
+    }
+
+    fn write_record(
+        &mut self,
+        inputs: &DriverInputs,
+        valve_open: &PerCorner<bool>,
+        struts: &PerCorner<StrutForces>,
+        tires: &PerCorner<TireContact>,
+        torques: &WheelTorques,
+    ) {
+        let vehicle = &self.run.vehicle;
+        let k = &self.kin;
+        let (roll, pitch, yaw) = k.roll_pitch_yaw();
+        let yaw_frame = DQuat::from_rotation_z(-yaw);
+        let v = yaw_frame * k.cog_velocity;
+        let dt = self.physics.dt_secs();
+        let a = yaw_frame * ((k.cog_velocity - self.cog_velocity_prev) / dt);
+        self.cog_velocity_prev = k.cog_velocity;
+        let corners = PerCorner::from_fn(|c| {
+            let kc = &k.corners[c];
+            let spring = &vehicle.struts[c].spring;
+            let state = &self.springs[c];
+            let tire = &tires[c];
+            CornerRecord {
+                stroke_m: kc.stroke_m,
+                stroke_rate_mps: kc.stroke_rate_mps,
+                spring_force_n: struts[c].spring_n,
+                damper_force_n: struts[c].damper_n,
+                end_stop_force_n: struts[c].end_stop_n,
+                p_main_pa: spring.main_pressure_pa(state, kc.stroke_m),
+                p_aux_pa: spring.aux_pressure_pa(state),
+                valve_open: valve_open[c],
+                tire_fx_n: tire.forces.fx_n,
+                tire_fy_n: tire.forces.fy_n,
+                tire_fz_n: tire.forces.fz_n,
+                slip_ratio: tire.forces.slip_ratio,
+                slip_angle_rad: tire.forces.slip_angle_rad,
+                steer_rad: kc.steer_rad,
+                wheel_spin_radps: kc.wheel_spin_radps,
+                drive_torque_nm: torques.drive_nm[c],
+                brake_torque_nm: torques.brake_nm[c],
+                contact_point_m: tire.point.to_array(),
+                wheel_centre_m: kc.wheel_centre.to_array(),
+            }
+        });
+        self.record = StepRecord {
+            time_s: self.time_s,
+            position_m: k.cog.to_array(),
+            vx_mps: v.x,
+            vy_mps: v.y,
+            yaw_rate_radps: k.chassis_angular_velocity.z,
+            roll_rad: roll,
+            pitch_rad: pitch,
+            yaw_rad: yaw,
+            ax_mps2: a.x,
+            ay_mps2: a.y,
+            az_mps2: a.z,
+            steering_wheel_rad: inputs.steering_wheel_rad,
+            steer_rad: 0.5
+                * (k.corners[Corner::FrontLeft].steer_rad
+                    + k.corners[Corner::FrontRight].steer_rad),
+            throttle: inputs.throttle,
+            brake: inputs.brake,
+            corners,
+            sensors: self.readings,
+        };
+    }
+}

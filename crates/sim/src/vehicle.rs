@@ -1,0 +1,556 @@
+//! The vehicle model: the URDF tree with the roles the vehicle file gives its joints, and every
+//! parameter the URDF does not carry, converted to SI and validated. Immutable; shared by runs.
+
+use std::path::Path;
+
+use airride_spec::{
+    DriveLayoutSpec, LoadedVehicle, SpecError, TireModelSpec, ValveFlowSpec, VehicleFile,
+};
+use airride_spring::{AirSpringParams, Damper, EndStop, Strut, ValveFlow};
+use airride_tire::TireParams;
+use rapier3d_f64::glamx::DVec3;
+
+use crate::articulation::{Articulation, JointKind};
+use crate::corner::{Corner, PerCorner};
+use crate::error::SimError;
+
+/// Standard gravity [m/s²].
+pub const GRAVITY_MPS2: f64 = 9.81;
+
+/// One corner's place in the tree and its geometry at design ride height.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CornerLayout {
+    /// The prismatic suspension joint (chassis → carrier).
+    pub suspension_joint: usize,
+    /// The wheel carrier link.
+    pub carrier_link: usize,
+    /// The steering joint (carrier → knuckle), front corners.
+    pub steering_joint: Option<usize>,
+    /// The steering knuckle link, front corners.
+    pub knuckle_link: Option<usize>,
+    /// The wheel spin joint.
+    pub spin_joint: usize,
+    /// The wheel link.
+    pub wheel_link: usize,
+    /// Wheel centre at zero stroke, in the chassis body frame (origin at the sprung CoG) [m].
+    pub wheel_centre_in_chassis: DVec3,
+    /// Unit strut axis in chassis axes (positive: compression).
+    pub strut_axis_in_chassis: DVec3,
+    /// Suspension travel [m]: (most extended, most compressed).
+    pub travel_m: (f64, f64),
+    /// Mass of everything below the suspension joint [kg].
+    pub unsprung_mass_kg: f64,
+}
+
+/// Which wheels are driven.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DriveLayout {
+    /// Rear-wheel drive.
+    Rear,
+    /// Front-wheel drive.
+    Front,
+    /// Four-wheel drive.
+    All,
+}
+
+/// The drivetrain: throttle 1 gives `max_wheel_torque_nm` at the wheels up to the power limit;
+/// open differentials split each axle's torque equally.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drive {
+    /// Driven wheels.
+    pub layout: DriveLayout,
+    /// Full-throttle torque, all driven wheels [N m].
+    pub max_wheel_torque_nm: f64,
+    /// Power limit at the wheels [W].
+    pub max_power_w: f64,
+    /// Front-axle share of the torque (1 for front drive, 0 for rear).
+    pub front_share: f64,
+}
+
+/// The service brakes: brake 1 gives `max_torque_nm` in all, split front/rear.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Brakes {
+    /// Total torque at full pedal [N m].
+    pub max_torque_nm: f64,
+    /// Front-axle share.
+    pub front_share: f64,
+}
+
+/// Steering: the road-wheel angle is the steering-wheel angle over the ratio, with optional
+/// Ackermann geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Steering {
+    /// Steering-wheel angle per road-wheel angle.
+    pub ratio: f64,
+    /// Lock-to-centre steering-wheel angle [rad].
+    pub max_steering_wheel_rad: f64,
+    /// 0 parallel, 1 full Ackermann.
+    pub ackermann: f64,
+}
+
+/// The IMU.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Imu {
+    /// Position in the chassis body frame [m].
+    pub position_in_chassis: DVec3,
+    /// White-noise standard deviation per axis [m/s²].
+    pub accel_noise_mps2: f64,
+    /// Constant bias [m/s²].
+    pub accel_bias_mps2: DVec3,
+    /// White-noise standard deviation per axis [rad/s].
+    pub gyro_noise_radps: f64,
+    /// Constant bias [rad/s].
+    pub gyro_bias_radps: DVec3,
+}
+
+/// The sensors an ECU can read.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensors {
+    /// The IMU.
+    pub imu: Imu,
+    /// Stroke-sensor noise standard deviation [m].
+    pub stroke_noise_m: f64,
+    /// Wheel-speed noise standard deviation [rad/s].
+    pub wheel_speed_noise_radps: f64,
+}
+
+/// The compiled vehicle.
+#[derive(Debug, Clone)]
+pub struct VehicleModel {
+    /// Its name.
+    pub name: String,
+    /// The URDF tree.
+    pub articulation: Articulation,
+    /// The chassis link (the multibody root).
+    pub chassis_link: usize,
+    /// Per-corner layout.
+    pub corners: PerCorner<CornerLayout>,
+    /// Per-corner strut (the spring is referenced to that corner's static load).
+    pub struts: PerCorner<Strut>,
+    /// The tire of every wheel.
+    pub tire: TireParams,
+    /// The brakes.
+    pub brakes: Brakes,
+    /// The drivetrain.
+    pub drive: Drive,
+    /// The steering.
+    pub steering: Steering,
+    /// The sensors.
+    pub sensors: Sensors,
+    /// Sprung (chassis link) mass [kg].
+    pub sprung_mass_kg: f64,
+    /// Mass of the whole car [kg].
+    pub total_mass_kg: f64,
+    /// Spring load at rest per corner [N]: the sprung weight shared by the CoG position.
+    pub static_spring_load_n: PerCorner<f64>,
+    /// Tire load at rest per corner [N]: spring load plus unsprung weight.
+    pub static_tire_load_n: PerCorner<f64>,
+    /// Height of the sprung CoG above flat ground at rest, design ride height [m].
+    pub design_cog_height_m: f64,
+    /// Wheelbase [m] and track [m] from the wheel centres.
+    pub wheelbase_m: f64,
+    /// Track [m].
+    pub track_m: f64,
+}
+
+impl VehicleModel {
+    /// Compiles a loaded vehicle file and its URDF.
+    pub fn compile(loaded: &LoadedVehicle) -> Result<Self, SimError> {
+        let articulation = Articulation::load(&loaded.urdf_path)?;
+        Self::compile_with(loaded, articulation)
+    }
+
+    /// Compiles a loaded vehicle file with an already read URDF tree.
+    pub fn compile_with(
+        loaded: &LoadedVehicle,
+        articulation: Articulation,
+    ) -> Result<Self, SimError> {
+        let file = &loaded.file;
+        let vehicle_path = loaded.path.as_path();
+        let urdf_err = |message: String| SimError::Urdf {
+            path: articulation.path.clone(),
+            message,
+        };
+        let names = &file.joints;
+
+        let chassis_link = articulation
+            .link_index(&names.chassis_link)
+            .ok_or_else(|| {
+                invalid(
+                    vehicle_path,
+                    "joints.chassis_link",
+                    format!(
+                        "names link `{}`, which the URDF does not define",
+                        names.chassis_link
+                    ),
+                )
+            })?;
+        if chassis_link != articulation.root {
+            return Err(invalid(
+                vehicle_path,
+                "joints.chassis_link",
+                format!(
+                    "names `{}`, but the root of the URDF tree is `{}`: the chassis must be the root",
+                    names.chassis_link, articulation.links[articulation.root].name
+                ),
+            ));
+        }
+        let rest = articulation.rest_poses_in_root();
+        let chassis = &articulation.links[chassis_link];
+        // The chassis body frame sits at the chassis CoG with the chassis link's axes.
+        let chassis_com = chassis.com_in_link;
+
+        let joint_named = |field: String, name: &str| {
+            articulation.joint_index(name).ok_or_else(|| {
+                invalid(
+                    vehicle_path,
+                    field,
+                    format!("names joint `{name}`, which the URDF does not define"),
+                )
+            })
+        };
+
+        let mut corners = Vec::with_capacity(4);
+        for corner in Corner::ALL {
+            let key = corner.key();
+            let susp_name = corner_name(&names.suspension, corner);
+            let suspension_joint = joint_named(format!("joints.suspension.{key}"), susp_name)?;
+            let sj = &articulation.joints[suspension_joint];
+            let JointKind::Prismatic { lower, upper } = sj.kind else {
+                return Err(urdf_err(format!(
+                    "suspension joint `{susp_name}` must be prismatic"
+                )));
+            };
+            if sj.parent != chassis_link {
+                return Err(urdf_err(format!(
+                    "suspension joint `{susp_name}` must hang from the chassis link `{}`",
+                    names.chassis_link
+                )));
+            }
+            let strut_axis_in_chassis = sj.parent_from_joint.rotation * sj.axis;
+            if strut_axis_in_chassis.z < 0.9 {
+                return Err(urdf_err(format!(
+                    "suspension joint `{susp_name}` must slide along the chassis +z axis (within 25°) \
+                     so that its coordinate is the stroke, positive in compression; its axis is {strut_axis_in_chassis:?}"
+                )));
+            }
+            if !(lower < 0.0 && upper > 0.0) {
+                return Err(urdf_err(format!(
+                    "suspension joint `{susp_name}` limits [{lower}, {upper}] must bracket 0, the design ride height"
+                )));
+            }
+            let carrier_link = sj.child;
+
+            let (steering_joint, knuckle_link) = if corner.is_front() {
+                let (field, name) = match corner {
+                    Corner::FrontLeft => ("joints.steering_fl", names.steering_fl.as_str()),
+                    _ => ("joints.steering_fr", names.steering_fr.as_str()),
+                };
+                let j = joint_named(field.to_owned(), name)?;
+                let joint = &articulation.joints[j];
+                if !matches!(joint.kind, JointKind::Revolute { .. }) {
+                    return Err(urdf_err(format!(
+                        "steering joint `{name}` must be revolute"
+                    )));
+                }
+                if joint.parent != carrier_link {
+                    return Err(urdf_err(format!(
+                        "steering joint `{name}` must hang from the carrier `{}` of suspension joint `{susp_name}`",
+                        articulation.links[carrier_link].name
+                    )));
+                }
+                if (joint.parent_from_joint.rotation * joint.axis).z < 0.9 {
+                    return Err(urdf_err(format!(
+                        "steering joint `{name}` must turn about +z"
+                    )));
+                }
+                (Some(j), Some(joint.child))
+            } else {
+                (None, None)
+            };
+
+            let spin_name = corner_name(&names.wheel, corner);
+            let spin_joint = joint_named(format!("joints.wheel.{key}"), spin_name)?;
+            let wj = &articulation.joints[spin_joint];
+            if !matches!(wj.kind, JointKind::Continuous | JointKind::Revolute { .. }) {
+                return Err(urdf_err(format!(
+                    "wheel joint `{spin_name}` must be continuous"
+                )));
+            }
+            let expected_parent = knuckle_link.unwrap_or(carrier_link);
+            if wj.parent != expected_parent {
+                return Err(urdf_err(format!(
+                    "wheel joint `{spin_name}` must hang from `{}`",
+                    articulation.links[expected_parent].name
+                )));
+            }
+            let spin_axis = rest[wj.parent].rotation * (wj.parent_from_joint.rotation * wj.axis);
+            if spin_axis.y < 0.9 {
+                return Err(urdf_err(format!(
+                    "wheel joint `{spin_name}` must spin about +y (positive rolling forward); its axis is {spin_axis:?}"
+                )));
+            }
+            let wheel_link = wj.child;
+            let wheel_centre_in_chassis = rest[wheel_link].translation - chassis_com;
+            let unsprung_mass_kg: f64 = articulation
+                .subtree(carrier_link)
+                .iter()
+                .map(|&l| articulation.links[l].mass_kg)
+                .sum();
+            corners.push(CornerLayout {
+                suspension_joint,
+                carrier_link,
+                steering_joint,
+                knuckle_link,
+                spin_joint,
+                wheel_link,
+                wheel_centre_in_chassis,
+                strut_axis_in_chassis,
+                travel_m: (lower, upper),
+                unsprung_mass_kg,
+            });
+        }
+        let corners = PerCorner([corners[0], corners[1], corners[2], corners[3]]);
+
+        let total_mass_kg: f64 = articulation.links.iter().map(|l| l.mass_kg).sum();
+        let sprung_mass_kg: f64 =
+            total_mass_kg - corners.0.iter().map(|c| c.unsprung_mass_kg).sum::<f64>();
+        let static_spring_load_n =
+            static_loads(&corners, sprung_mass_kg * GRAVITY_MPS2).map_err(&urdf_err)?;
+
+        let struts = build_struts(file, vehicle_path, &corners, &static_spring_load_n)?;
+        let tire = build_tire(file, vehicle_path)?;
+        let static_tire_load_n = PerCorner::from_fn(|c| {
+            static_spring_load_n[c] + corners[c].unsprung_mass_kg * GRAVITY_MPS2
+        });
+        // At rest on flat ground each wheel centre sits at the tire's loaded radius.
+        let wheel_centre_height = |c: Corner| {
+            tire.unloaded_radius_m - static_tire_load_n[c] / tire.vertical_stiffness_n_per_m
+        };
+        let design_cog_height_m = Corner::ALL
+            .iter()
+            .map(|&c| wheel_centre_height(c) - corners[c].wheel_centre_in_chassis.z)
+            .sum::<f64>()
+            / 4.0;
+        if design_cog_height_m <= 0.0 {
+            return Err(urdf_err(format!(
+                "the chassis CoG would sit {design_cog_height_m:.3} m above the ground: check the wheel centres"
+            )));
+        }
+
+        let fl = corners[Corner::FrontLeft].wheel_centre_in_chassis;
+        let fr = corners[Corner::FrontRight].wheel_centre_in_chassis;
+        let rl = corners[Corner::RearLeft].wheel_centre_in_chassis;
+        let rr = corners[Corner::RearRight].wheel_centre_in_chassis;
+        let wheelbase_m = 0.5 * ((fl.x + fr.x) - (rl.x + rr.x));
+        let track_m = 0.5 * ((fl.y - fr.y) + (rl.y - rr.y));
+        if !(wheelbase_m > 0.0 && track_m > 0.0) {
+            return Err(urdf_err(format!(
+                "front wheels must be ahead of the rear ones and left wheels left of the right ones \
+                 (wheelbase {wheelbase_m:.3} m, track {track_m:.3} m)"
+            )));
+        }
+
+        let sensors = {
+            let s = &file.sensors;
+            Sensors {
+                imu: Imu {
+                    position_in_chassis: DVec3::from_array(s.imu.position_in_chassis_m),
+                    accel_noise_mps2: s.imu.accel_noise_mps2,
+                    accel_bias_mps2: DVec3::from_array(s.imu.accel_bias_mps2),
+                    gyro_noise_radps: s.imu.gyro_noise_radps,
+                    gyro_bias_radps: DVec3::from_array(s.imu.gyro_bias_radps),
+                },
+                stroke_noise_m: s.stroke_noise_m,
+                wheel_speed_noise_radps: s.wheel_speed_noise_radps,
+            }
+        };
+        let drive = {
+            let d = &file.drive;
+            let (layout, front_share) = match d.layout {
+                DriveLayoutSpec::Rear => (DriveLayout::Rear, 0.0),
+                DriveLayoutSpec::Front => (DriveLayout::Front, 1.0),
+                DriveLayoutSpec::All => (DriveLayout::All, d.front_share.unwrap_or(0.5)),
+            };
+            Drive {
+                layout,
+                max_wheel_torque_nm: d.max_wheel_torque_nm,
+                max_power_w: d.max_power_w,
+                front_share,
+            }
+        };
+        Ok(Self {
+            name: file.name.clone(),
+            chassis_link,
+            corners,
+            struts,
+            tire,
+            brakes: Brakes {
+                max_torque_nm: file.brakes.max_torque_nm,
+                front_share: file.brakes.front_share,
+            },
+            drive,
+            steering: Steering {
+                ratio: file.steering.ratio,
+                max_steering_wheel_rad: file.steering.max_steering_wheel_deg.to_radians(),
+                ackermann: file.steering.ackermann,
+            },
+            sensors,
+            sprung_mass_kg,
+            total_mass_kg,
+            static_spring_load_n,
+            static_tire_load_n,
+            design_cog_height_m,
+            wheelbase_m,
+            track_m,
+            articulation,
+        })
+    }
+
+    /// The middle of the rear axle in the chassis body frame at design ride height (the
+    /// reference point of the path-following driver).
+    pub fn rear_axle_in_chassis(&self) -> DVec3 {
+        let rl = self.corners[Corner::RearLeft].wheel_centre_in_chassis;
+        let rr = self.corners[Corner::RearRight].wheel_centre_in_chassis;
+        0.5 * (rl + rr)
+    }
+}
+
+fn corner_name(names: &airride_spec::CornerNames, corner: Corner) -> &str {
+    match corner {
+        Corner::FrontLeft => &names.fl,
+        Corner::FrontRight => &names.fr,
+        Corner::RearLeft => &names.rl,
+        Corner::RearRight => &names.rr,
+    }
+}
+
+fn invalid(path: &Path, field: impl Into<String>, rule: impl Into<String>) -> SimError {
+    SimError::Spec(SpecError::invalid(path, field, rule))
+}
+
+/// Shares `weight_n` among the four struts by the CoG position (the chassis body origin): the
+/// axle loads from the moment balance about the axles, each axle's load split left/right by
+/// the CoG's lateral position. This is the static solution without warp (the four-point
+/// support is statically indeterminate; a level car has no warp).
+fn static_loads(
+    corners: &PerCorner<CornerLayout>,
+    weight_n: f64,
+) -> Result<PerCorner<f64>, String> {
+    let p = |c: Corner| corners[c].wheel_centre_in_chassis;
+    let x_front = 0.5 * (p(Corner::FrontLeft).x + p(Corner::FrontRight).x);
+    let x_rear = 0.5 * (p(Corner::RearLeft).x + p(Corner::RearRight).x);
+    let front_share = (0.0 - x_rear) / (x_front - x_rear);
+    let left_share = |l: Corner, r: Corner| (0.0 - p(r).y) / (p(l).y - p(r).y);
+    let lf = left_share(Corner::FrontLeft, Corner::FrontRight);
+    let lr = left_share(Corner::RearLeft, Corner::RearRight);
+    let loads = PerCorner([
+        weight_n * front_share * lf,
+        weight_n * front_share * (1.0 - lf),
+        weight_n * (1.0 - front_share) * lr,
+        weight_n * (1.0 - front_share) * (1.0 - lr),
+    ]);
+    if loads.0.iter().all(|l| l.is_finite() && *l > 0.0) {
+        Ok(loads)
+    } else {
+        Err(format!(
+            "the chassis CoG lies outside the wheel footprint (static spring loads {:?} N): every corner must carry load",
+            loads.0
+        ))
+    }
+}
+
+fn build_struts(
+    file: &VehicleFile,
+    path: &Path,
+    corners: &PerCorner<CornerLayout>,
+    loads: &PerCorner<f64>,
+) -> Result<PerCorner<Strut>, SimError> {
+    let s = &file.air_spring;
+    let defaults = AirSpringParams::default();
+    let mut params = AirSpringParams {
+        main_volume_m3: s.main_volume_m3,
+        aux_volume_m3: s.aux_volume_m3,
+        piston_area_m2: s.piston_area_m2,
+        polytropic_index: s.polytropic_index,
+        atmospheric_pressure_pa: s
+            .atmospheric_pressure_pa
+            .unwrap_or(defaults.atmospheric_pressure_pa),
+        reference_temperature_k: s
+            .reference_temperature_k
+            .unwrap_or(defaults.reference_temperature_k),
+        min_main_volume_m3: s.min_main_volume_m3.unwrap_or(defaults.min_main_volume_m3),
+        ..defaults
+    };
+    let v = &s.valve;
+    params.valve.flow = match v.flow {
+        ValveFlowSpec::Orifice => ValveFlow::Orifice,
+        ValveFlowSpec::Instantaneous => ValveFlow::Instantaneous,
+    };
+    let dv = defaults.valve;
+    params.valve.port_diameter_m = v.port_diameter_m.unwrap_or(dv.port_diameter_m);
+    params.valve.discharge_coefficient =
+        v.discharge_coefficient.unwrap_or(dv.discharge_coefficient);
+    params.valve.laminar_pressure_ratio = v
+        .laminar_pressure_ratio
+        .unwrap_or(dv.laminar_pressure_ratio);
+    params.valve.response_time_secs = v.response_time_secs.unwrap_or(dv.response_time_secs);
+    let damper = Damper {
+        compression_n_s_per_m: file.damper.compression_n_s_per_m,
+        rebound_n_s_per_m: file.damper.rebound_n_s_per_m,
+    };
+    let stop = |e: &airride_spec::EndStopSpec| EndStop {
+        engage_stroke_m: e.engage_stroke_m,
+        linear_n_per_m: e.linear_n_per_m,
+        cubic_n_per_m3: e.cubic_n_per_m3,
+    };
+    let mut struts = Vec::with_capacity(4);
+    for corner in Corner::ALL {
+        let mut p = params;
+        (p.stroke_min_m, p.stroke_max_m) = corners[corner].travel_m;
+        let strut = Strut::new(
+            p,
+            loads[corner],
+            damper,
+            stop(&file.bump_stop),
+            stop(&file.rebound_stop),
+        )
+        .map_err(|e| {
+            // Field names of the spring crate map onto the vehicle file's sections.
+            let field = match e.parameter {
+                "stroke_min_m" | "stroke_max_m" => format!(
+                    "joints.suspension.{} (the URDF joint limit sets `{}`)",
+                    corner.key(),
+                    e.parameter
+                ),
+                "static_load_n" => "the corner's static load".to_owned(),
+                p if p.starts_with("damper.")
+                    || p.starts_with("bump_stop.")
+                    || p.starts_with("rebound_stop.") =>
+                {
+                    p.to_owned()
+                }
+                p => format!("air_spring.{p}"),
+            };
+            invalid(path, field, format!("= {} {}", e.value, e.rule))
+        })?;
+        struts.push(strut);
+    }
+    Ok(PerCorner([struts[0], struts[1], struts[2], struts[3]]))
+}
+
+fn build_tire(file: &VehicleFile, path: &Path) -> Result<TireParams, SimError> {
+    let t = &file.tire;
+    let mut tire = match t.model {
+        TireModelSpec::Pacejka205_60R15 => TireParams::pacejka_205_60r15(),
+    };
+    tire.unloaded_radius_m = t.unloaded_radius_m;
+    tire.vertical_stiffness_n_per_m = t.vertical_stiffness_n_per_m;
+    tire.vertical_damping_n_s_per_m = t.vertical_damping_n_s_per_m;
+    tire.relaxation_length_longitudinal_m = t.relaxation_length_longitudinal_m;
+    tire.relaxation_length_lateral_m = t.relaxation_length_lateral_m;
+    tire.rolling_resistance_coefficient = t.rolling_resistance_coefficient;
+    tire.validate()
+        .map_err(|e| invalid(path, "tire", e.to_string()))?;
+    Ok(tire)
+}

@@ -1,0 +1,162 @@
+use std::path::{Path, PathBuf};
+
+use thiserror::Error;
+
+/// Something is wrong with an input file. Every variant names the file; the ones about content
+/// name the field (as a dotted path, `air_spring.valve.port_diameter_m`) and the rule broken.
+#[derive(Debug, Error)]
+pub enum SpecError {
+    /// The file could not be read.
+    #[error("{}: cannot read the file: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML, has an unknown or missing field, or a value of the wrong
+    /// type. The message is the parser's, with the line and column.
+    #[error("{}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// A field has a value the simulator cannot use.
+    #[error("{}: `{field}` {rule}", path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Dotted path of the field.
+        field: String,
+        /// What the value must be, phrased to follow the field name.
+        rule: String,
+    },
+    /// A `key=value` override does not apply to the file.
+    #[error("override `{assignment}`: {rule}")]
+    Override {
+        /// The override as given.
+        assignment: String,
+        /// What is wrong with it.
+        rule: String,
+    },
+}
+
+impl SpecError {
+    /// An [`SpecError::Invalid`] for `path`.
+    pub fn invalid(path: &Path, field: impl Into<String>, rule: impl Into<String>) -> Self {
+        Self::Invalid {
+            path: path.to_owned(),
+            field: field.into(),
+            rule: rule.into(),
+        }
+    }
+}
+
+/// Collects field checks for one file; `finish` returns the first problem (the CLI's `check`
+/// command shows them all).
+#[derive(Debug)]
+pub struct Checker<'a> {
+    path: &'a Path,
+    problems: Vec<SpecError>,
+}
+
+impl<'a> Checker<'a> {
+    /// Checks for the file at `path`.
+    pub fn new(path: &'a Path) -> Self {
+        Self {
+            path,
+            problems: Vec::new(),
+        }
+    }
+
+    /// Records a problem with `field` unless `ok`.
+    pub fn require(&mut self, ok: bool, field: impl Into<String>, rule: impl Into<String>) {
+        if !ok {
+            self.problems
+                .push(SpecError::invalid(self.path, field, rule));
+        }
+    }
+
+    /// `value` must be finite and > 0.
+    pub fn positive(&mut self, field: &str, value: f64) {
+        self.require(
+            value.is_finite() && value > 0.0,
+            field,
+            format!("= {value} must be > 0"),
+        );
+    }
+
+    /// `value` must be finite and ≥ 0.
+    pub fn non_negative(&mut self, field: &str, value: f64) {
+        self.require(
+            value.is_finite() && value >= 0.0,
+            field,
+            format!("= {value} must be >= 0"),
+        );
+    }
+
+    /// `value` must be finite and within `[lo, hi]`.
+    pub fn within(&mut self, field: &str, value: f64, lo: f64, hi: f64) {
+        self.require(
+            value.is_finite() && value >= lo && value <= hi,
+            field,
+            format!("= {value} must be within [{lo}, {hi}]"),
+        );
+    }
+
+    /// `value` must be finite.
+    pub fn finite(&mut self, field: &str, value: f64) {
+        self.require(
+            value.is_finite(),
+            field,
+            format!("= {value} must be a finite number"),
+        );
+    }
+
+    /// A time table: same lengths, at least one entry, strictly increasing finite times.
+    pub fn table(&mut self, field: &str, times: &[f64], values: &[f64]) {
+        self.require(
+            !times.is_empty(),
+            format!("{field}.times_s"),
+            "must have at least one entry",
+        );
+        self.require(
+            times.len() == values.len(),
+            field.to_owned(),
+            format!("has {} times but {} values", times.len(), values.len()),
+        );
+        for (i, t) in times.iter().enumerate() {
+            self.require(
+                t.is_finite(),
+                format!("{field}.times_s[{i}]"),
+                "must be finite",
+            );
+        }
+        for (i, w) in times.windows(2).enumerate() {
+            self.require(
+                w[1] > w[0],
+                format!("{field}.times_s[{}]", i + 1),
+                format!("= {} must be greater than the previous time {}", w[1], w[0]),
+            );
+        }
+        for (i, v) in values.iter().enumerate() {
+            self.require(
+                v.is_finite(),
+                format!("{field}.values[{i}]"),
+                "must be finite",
+            );
+        }
+    }
+
+    /// Adds problems found elsewhere.
+    pub fn extend(&mut self, problems: impl IntoIterator<Item = SpecError>) {
+        self.problems.extend(problems);
+    }
+
+    /// All problems found, in the order checked.
+    pub fn into_problems(self) -> Vec<SpecError> {
+        self.problems
+    }
+}

@@ -1,0 +1,359 @@
+//! The vehicle file: everything about the car that its URDF does not say.
+//!
+//! Units are SI, named in the field (`_m`, `_n_per_m`, `_nm`); angles at this edge are degrees
+//! (`_deg`). Optional fields fall back to the physics crates' documented defaults when the
+//! model is compiled.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::error::{Checker, SpecError};
+use crate::load::{from_table, read_table, resolve};
+
+/// Per-corner names, in the order front-left, front-right, rear-left, rear-right.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CornerNames {
+    /// Front left.
+    pub fl: String,
+    /// Front right.
+    pub fr: String,
+    /// Rear left.
+    pub rl: String,
+    /// Rear right.
+    pub rr: String,
+}
+
+impl CornerNames {
+    /// The four names with their corner keys, FL, FR, RL, RR.
+    pub fn iter(&self) -> impl Iterator<Item = (&'static str, &str)> {
+        [
+            ("fl", &self.fl),
+            ("fr", &self.fr),
+            ("rl", &self.rl),
+            ("rr", &self.rr),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k, v.as_str()))
+    }
+}
+
+/// Names of the URDF links and joints that play each role.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointNames {
+    /// The chassis (sprung body) link: the root of the multibody.
+    pub chassis_link: String,
+    /// The prismatic suspension joints, chassis → wheel carrier; their coordinate is the stroke.
+    pub suspension: CornerNames,
+    /// The revolute steering joints of the front corners (carrier → knuckle), about z.
+    pub steering_fl: String,
+    /// See `steering_fl`.
+    pub steering_fr: String,
+    /// The continuous spin joints of the wheels, about the wheel's y axis.
+    pub wheel: CornerNames,
+}
+
+/// How the valve between the chambers is modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ValveFlowSpec {
+    /// Compressible orifice, implicit update (default).
+    #[default]
+    Orifice,
+    /// Instantaneous equalisation while open.
+    Instantaneous,
+}
+
+/// The valve. Omitted fields take the spring crate's defaults (8 mm port, Cd 0.7).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ValveSpec {
+    /// Flow model: `orifice` or `instantaneous`.
+    #[serde(default)]
+    pub flow: ValveFlowSpec,
+    /// Port diameter [m].
+    pub port_diameter_m: Option<f64>,
+    /// Discharge coefficient, (0, 1].
+    pub discharge_coefficient: Option<f64>,
+    /// Pressure ratio above which the flow is laminar.
+    pub laminar_pressure_ratio: Option<f64>,
+    /// Full-travel time of the valve [s]; 0 = instantaneous area change.
+    pub response_time_secs: Option<f64>,
+}
+
+/// The multichamber air spring of every corner. The stroke range is the URDF suspension
+/// joint's limits.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AirSpringSpec {
+    /// Main-chamber volume at design ride height [m³].
+    pub main_volume_m3: f64,
+    /// Auxiliary-chamber volume [m³].
+    pub aux_volume_m3: f64,
+    /// Effective piston area [m²].
+    pub piston_area_m2: f64,
+    /// Polytropic index n, in (1, 5/3].
+    pub polytropic_index: f64,
+    /// Ambient pressure [Pa]; default 101 325.
+    pub atmospheric_pressure_pa: Option<f64>,
+    /// Gas temperature at the static state [K]; default 293.15.
+    pub reference_temperature_k: Option<f64>,
+    /// Floor of the main volume [m³]; default 0.05 L.
+    pub min_main_volume_m3: Option<f64>,
+    /// The valve.
+    #[serde(default)]
+    pub valve: ValveSpec,
+}
+
+/// Damper coefficients [N s/m].
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DamperSpec {
+    /// While compressing.
+    pub compression_n_s_per_m: f64,
+    /// While extending.
+    pub rebound_n_s_per_m: f64,
+}
+
+/// A progressive end stop, F = k₁x + k₃x³ past its engagement stroke.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EndStopSpec {
+    /// Stroke where it touches [m] (bump > 0, rebound < 0).
+    pub engage_stroke_m: f64,
+    /// k₁ [N/m].
+    pub linear_n_per_m: f64,
+    /// k₃ [N/m³].
+    pub cubic_n_per_m3: f64,
+}
+
+/// A named tire-parameter set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TireModelSpec {
+    /// Pacejka 2006 Table A3.1, 205/60R15 91V at 2.2 bar.
+    #[serde(rename = "pacejka-205/60R15")]
+    Pacejka205_60R15,
+}
+
+/// The tires (all four alike).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TireSpec {
+    /// The Magic Formula coefficient set.
+    pub model: TireModelSpec,
+    /// Unloaded radius [m].
+    pub unloaded_radius_m: f64,
+    /// Radial stiffness [N/m].
+    pub vertical_stiffness_n_per_m: f64,
+    /// Radial damping [N s/m].
+    pub vertical_damping_n_s_per_m: f64,
+    /// Longitudinal relaxation length [m].
+    pub relaxation_length_longitudinal_m: f64,
+    /// Lateral relaxation length [m].
+    pub relaxation_length_lateral_m: f64,
+    /// Rolling-resistance coefficient.
+    pub rolling_resistance_coefficient: f64,
+}
+
+/// The service brakes.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BrakeSpec {
+    /// Total brake torque at full pedal, all four wheels [N m].
+    pub max_torque_nm: f64,
+    /// Share of the torque on the front axle, in [0, 1].
+    pub front_share: f64,
+}
+
+/// Which wheels are driven.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DriveLayoutSpec {
+    /// Rear-wheel drive.
+    Rear,
+    /// Front-wheel drive.
+    Front,
+    /// Four-wheel drive, torque split by `front_share`.
+    All,
+}
+
+/// The drivetrain: an open differential on each driven axle, a wheel-torque limit and a power
+/// limit.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveSpec {
+    /// Driven wheels.
+    pub layout: DriveLayoutSpec,
+    /// Torque at full throttle, all driven wheels together [N m].
+    pub max_wheel_torque_nm: f64,
+    /// Power limit at the wheels [W].
+    pub max_power_w: f64,
+    /// For `all`: share on the front axle, in [0, 1].
+    pub front_share: Option<f64>,
+}
+
+/// The steering.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteeringSpec {
+    /// Steering-wheel angle per road-wheel angle.
+    pub ratio: f64,
+    /// Lock-to-centre steering-wheel angle [deg].
+    pub max_steering_wheel_deg: f64,
+    /// 0 for parallel steering, 1 for full Ackermann geometry.
+    #[serde(default)]
+    pub ackermann: f64,
+}
+
+/// The inertial measurement unit on the chassis.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ImuSpec {
+    /// Where it sits, in the chassis frame (origin at the sprung CoG) [m].
+    #[serde(default)]
+    pub position_in_chassis_m: [f64; 3],
+    /// Standard deviation of white noise on each specific-force axis [m/s²].
+    #[serde(default)]
+    pub accel_noise_mps2: f64,
+    /// Constant bias on the specific force, chassis axes [m/s²].
+    #[serde(default)]
+    pub accel_bias_mps2: [f64; 3],
+    /// Standard deviation of white noise on each angular-rate axis [rad/s].
+    #[serde(default)]
+    pub gyro_noise_radps: f64,
+    /// Constant bias on the angular rate, chassis axes [rad/s].
+    #[serde(default)]
+    pub gyro_bias_radps: [f64; 3],
+}
+
+/// Sensors the controller can read.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSpec {
+    /// The IMU.
+    #[serde(default)]
+    pub imu: ImuSpec,
+    /// Standard deviation of white noise on each stroke sensor [m].
+    #[serde(default)]
+    pub stroke_noise_m: f64,
+    /// Standard deviation of white noise on each wheel-speed sensor [rad/s].
+    #[serde(default)]
+    pub wheel_speed_noise_radps: f64,
+}
+
+/// A vehicle file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleFile {
+    /// A short name.
+    pub name: String,
+    /// The URDF, relative to this file.
+    pub urdf: PathBuf,
+    /// Roles of the URDF's links and joints.
+    pub joints: JointNames,
+    /// The air spring of every corner.
+    pub air_spring: AirSpringSpec,
+    /// The damper of every corner.
+    pub damper: DamperSpec,
+    /// The compression-end stop.
+    pub bump_stop: EndStopSpec,
+    /// The extension-end stop.
+    pub rebound_stop: EndStopSpec,
+    /// The tires.
+    pub tire: TireSpec,
+    /// The brakes.
+    pub brakes: BrakeSpec,
+    /// The drivetrain.
+    pub drive: DriveSpec,
+    /// The steering.
+    pub steering: SteeringSpec,
+    /// The sensors.
+    #[serde(default)]
+    pub sensors: SensorSpec,
+}
+
+/// A vehicle file as loaded: its content, where it came from, and the URDF path resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedVehicle {
+    /// The file's path.
+    pub path: PathBuf,
+    /// Its content.
+    pub file: VehicleFile,
+    /// The URDF's path, resolved against the vehicle file's directory.
+    pub urdf_path: PathBuf,
+}
+
+impl VehicleFile {
+    /// Reads, applies the `key=value` overrides, types and checks the vehicle file at `path`.
+    pub fn load(path: &Path, overrides: &[(String, String)]) -> Result<LoadedVehicle, SpecError> {
+        let mut table = read_table(path)?;
+        for (key, value) in overrides {
+            crate::load::set_override(&mut table, key, value)?;
+        }
+        let file: VehicleFile = from_table(path, table)?;
+        if let Some(problem) = file.check(path).into_iter().next() {
+            return Err(problem);
+        }
+        let urdf_path = resolve(path, &file.urdf);
+        Ok(LoadedVehicle {
+            path: path.to_owned(),
+            file,
+            urdf_path,
+        })
+    }
+
+    /// Every rule this file breaks that can be seen without the URDF or the physics crates.
+    pub fn check(&self, path: &Path) -> Vec<SpecError> {
+        let mut c = Checker::new(path);
+        c.require(!self.name.trim().is_empty(), "name", "must not be empty");
+        let b = &self.brakes;
+        c.non_negative("brakes.max_torque_nm", b.max_torque_nm);
+        c.within("brakes.front_share", b.front_share, 0.0, 1.0);
+        let d = &self.drive;
+        c.non_negative("drive.max_wheel_torque_nm", d.max_wheel_torque_nm);
+        c.positive("drive.max_power_w", d.max_power_w);
+        match (d.layout, d.front_share) {
+            (DriveLayoutSpec::All, None) => c.require(
+                false,
+                "drive.front_share",
+                "is required when layout = \"all\"",
+            ),
+            (DriveLayoutSpec::All, Some(share)) => c.within("drive.front_share", share, 0.0, 1.0),
+            (_, Some(_)) => c.require(
+                false,
+                "drive.front_share",
+                "only applies to layout = \"all\"; remove it",
+            ),
+            (_, None) => {}
+        }
+        let s = &self.steering;
+        c.positive("steering.ratio", s.ratio);
+        c.positive("steering.max_steering_wheel_deg", s.max_steering_wheel_deg);
+        c.within("steering.ackermann", s.ackermann, 0.0, 1.0);
+        let imu = &self.sensors.imu;
+        for (i, v) in imu.position_in_chassis_m.iter().enumerate() {
+            c.finite(&format!("sensors.imu.position_in_chassis_m[{i}]"), *v);
+        }
+        c.non_negative("sensors.imu.accel_noise_mps2", imu.accel_noise_mps2);
+        c.non_negative("sensors.imu.gyro_noise_radps", imu.gyro_noise_radps);
+        for i in 0..3 {
+            c.finite(
+                &format!("sensors.imu.accel_bias_mps2[{i}]"),
+                imu.accel_bias_mps2[i],
+            );
+            c.finite(
+                &format!("sensors.imu.gyro_bias_radps[{i}]"),
+                imu.gyro_bias_radps[i],
+            );
+        }
+        c.non_negative("sensors.stroke_noise_m", self.sensors.stroke_noise_m);
+        c.non_negative(
+            "sensors.wheel_speed_noise_radps",
+            self.sensors.wheel_speed_noise_radps,
+        );
+        c.into_problems()
+    }
+}

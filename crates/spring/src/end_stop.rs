@@ -1,0 +1,99 @@
+use crate::error::{ParamError, non_negative};
+
+/// A progressive elastomer stop at one end of travel: F = k₁x + k₃x³ for a penetration x > 0
+/// past `engage_stroke_m`, nothing before it.
+///
+/// The bump (jounce) stop engages in compression and pushes body and wheel apart (F > 0); the
+/// rebound stop engages in extension and pulls them together (F < 0). Neither ever acts on the
+/// wrong side. The design note gives no stop data; the defaults are assumed values for a large
+/// sedan, engaging 15 mm before the ±80 mm travel limits and reaching ~18 kN there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EndStop {
+    /// Stroke at which the stop touches [m]: positive for the bump stop, negative for rebound.
+    pub engage_stroke_m: f64,
+    /// Initial rate k₁ [N/m].
+    pub linear_n_per_m: f64,
+    /// Progressive term k₃ [N/m³].
+    pub cubic_n_per_m3: f64,
+}
+
+/// Which end of travel a stop sits at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopEnd {
+    /// Compression end: engages for stroke > engage stroke, pushes apart.
+    Bump,
+    /// Extension end: engages for stroke < engage stroke, pulls together.
+    Rebound,
+}
+
+impl EndStop {
+    /// The default bump stop: from +65 mm, 50 kN/m + 5e9 N/m³.
+    pub fn default_bump() -> Self {
+        Self {
+            engage_stroke_m: 0.065,
+            linear_n_per_m: 50_000.0,
+            cubic_n_per_m3: 5.0e9,
+        }
+    }
+
+    /// The default rebound stop: from −65 mm, 50 kN/m + 5e9 N/m³.
+    pub fn default_rebound() -> Self {
+        Self {
+            engage_stroke_m: -0.065,
+            linear_n_per_m: 50_000.0,
+            cubic_n_per_m3: 5.0e9,
+        }
+    }
+
+    /// Checks the rates and that the stop sits on its own side of the design position.
+    pub fn validate(&self, end: StopEnd) -> Result<(), ParamError> {
+        let (name_engage, name_linear, name_cubic, on_side) = match end {
+            StopEnd::Bump => (
+                "bump_stop.engage_stroke_m",
+                "bump_stop.linear_n_per_m",
+                "bump_stop.cubic_n_per_m3",
+                self.engage_stroke_m > 0.0,
+            ),
+            StopEnd::Rebound => (
+                "rebound_stop.engage_stroke_m",
+                "rebound_stop.linear_n_per_m",
+                "rebound_stop.cubic_n_per_m3",
+                self.engage_stroke_m < 0.0,
+            ),
+        };
+        if !(self.engage_stroke_m.is_finite() && on_side) {
+            let rule = match end {
+                StopEnd::Bump => "must be > 0 (the bump stop engages in compression)",
+                StopEnd::Rebound => "must be < 0 (the rebound stop engages in extension)",
+            };
+            return Err(ParamError::new(name_engage, self.engage_stroke_m, rule));
+        }
+        non_negative(name_linear, self.linear_n_per_m)?;
+        non_negative(name_cubic, self.cubic_n_per_m3)?;
+        if self.linear_n_per_m == 0.0 && self.cubic_n_per_m3 == 0.0 {
+            return Err(ParamError::new(
+                name_linear,
+                0.0,
+                "and the cubic term cannot both be 0",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Force [N] of this stop at `stroke_m`, with the sign of its `end`.
+    pub fn force_n(&self, end: StopEnd, stroke_m: f64) -> f64 {
+        let penetration = match end {
+            StopEnd::Bump => stroke_m - self.engage_stroke_m,
+            StopEnd::Rebound => self.engage_stroke_m - stroke_m,
+        };
+        if penetration <= 0.0 {
+            return 0.0;
+        }
+        let magnitude =
+            penetration * (self.linear_n_per_m + self.cubic_n_per_m3 * penetration.powi(2));
+        match end {
+            StopEnd::Bump => magnitude,
+            StopEnd::Rebound => -magnitude,
+        }
+    }
+}

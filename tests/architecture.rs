@@ -1,0 +1,209 @@
+//! Architecture rules, written as absences and checked on the resolved dependency graph.
+//!
+//! The pure crates (spring, tire, road, driver) are plain functions over plain structs: they
+//! know nothing of the simulator, of each other, of file formats or of logging. Above them the
+//! arrows point one way: cli → record → sim → {spec, the pure crates, rapier}. This test walks
+//! each one's full normal-dependency closure (what `cargo metadata` resolves from Cargo.lock)
+//! and fails if a simulator, recording or file-format crate appears anywhere in it, or if the
+//! crate itself depends on a logging crate. (The geometry library under the road crate uses the
+//! `log` facade internally; that is its business, not a channel of ours.)
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::process::Command;
+
+use serde_json::Value;
+
+const PURE_CRATES: &[&str] = &[
+    "airride-spring",
+    "airride-tire",
+    "airride-road",
+    "airride-driver",
+];
+
+/// Name prefixes that must not appear anywhere in a pure crate's dependency closure.
+const FORBIDDEN_IN_CLOSURE: &[&str] = &[
+    // the simulator and its engine
+    "rapier",
+    "airride-",
+    "urdf",
+    // recording
+    "re_",
+    "rerun",
+    "mcap",
+    "foxglove",
+    "plotters",
+    // file formats
+    "serde",
+    "toml",
+    "quick-xml",
+    "ron",
+    "csv",
+];
+
+/// Name prefixes a pure crate must not depend on directly: it returns data, it never logs.
+const FORBIDDEN_DIRECT: &[&str] = &["log", "tracing", "env_logger", "indicatif", "anyhow"];
+
+fn metadata() -> Value {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
+    let output = Command::new(cargo)
+        .args(["metadata", "--format-version", "1", "--locked"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("cargo metadata runs");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_slice(&output.stdout).expect("cargo metadata prints JSON")
+}
+
+/// id → (name, ids of normal, non-dev, non-build dependencies)
+fn normal_graph(meta: &Value) -> BTreeMap<String, (String, Vec<String>)> {
+    let names: BTreeMap<&str, &str> = meta["packages"]
+        .as_array()
+        .expect("packages")
+        .iter()
+        .map(|p| {
+            (
+                p["id"].as_str().expect("id"),
+                p["name"].as_str().expect("name"),
+            )
+        })
+        .collect();
+    meta["resolve"]["nodes"]
+        .as_array()
+        .expect("resolve")
+        .iter()
+        .map(|node| {
+            let id = node["id"].as_str().expect("id").to_owned();
+            let deps = node["deps"]
+                .as_array()
+                .expect("deps")
+                .iter()
+                .filter(|d| {
+                    d["dep_kinds"]
+                        .as_array()
+                        .expect("kinds")
+                        .iter()
+                        .any(|k| k["kind"].is_null())
+                })
+                .map(|d| d["pkg"].as_str().expect("pkg").to_owned())
+                .collect();
+            (id.clone(), (names[id.as_str()].to_owned(), deps))
+        })
+        .collect()
+}
+
+fn id_of(graph: &BTreeMap<String, (String, Vec<String>)>, name: &str) -> String {
+    let found = graph
+        .iter()
+        .find(|(_, (n, _))| n == name)
+        .map(|(id, _)| id.clone());
+    found.unwrap_or_else(|| panic!("{name} is a workspace member"))
+}
+
+fn direct(graph: &BTreeMap<String, (String, Vec<String>)>, root: &str) -> BTreeSet<String> {
+    graph[&id_of(graph, root)]
+        .1
+        .iter()
+        .map(|id| graph[id].0.clone())
+        .collect()
+}
+
+fn closure(graph: &BTreeMap<String, (String, Vec<String>)>, root: &str) -> BTreeSet<String> {
+    let root_id = id_of(graph, root);
+    let mut stack = vec![root_id.clone()];
+    let mut seen = BTreeSet::new();
+    while let Some(id) = stack.pop() {
+        if seen.insert(id.clone()) {
+            stack.extend(graph[&id].1.iter().cloned());
+        }
+    }
+    seen.remove(&root_id);
+    seen.into_iter().map(|id| graph[&id].0.clone()).collect()
+}
+
+#[test]
+fn pure_crates_depend_on_no_simulator_format_or_logging_crate() {
+    let graph = normal_graph(&metadata());
+    for pure in PURE_CRATES {
+        let deps = closure(&graph, pure);
+        let offending: Vec<_> = deps
+            .iter()
+            .filter(|name| {
+                FORBIDDEN_IN_CLOSURE
+                    .iter()
+                    .any(|prefix| name.starts_with(prefix))
+            })
+            .collect();
+        assert!(
+            offending.is_empty(),
+            "{pure} depends on {offending:?} (closure: {deps:?})"
+        );
+        let logging: Vec<_> = direct(&graph, pure)
+            .into_iter()
+            .filter(|name| {
+                FORBIDDEN_DIRECT
+                    .iter()
+                    .any(|prefix| name.starts_with(prefix))
+            })
+            .collect();
+        assert!(logging.is_empty(), "{pure} depends directly on {logging:?}");
+    }
+}
+
+const ERROR_DERIVE_CLOSURE: &[&str] = &[
+    "thiserror",
+    "thiserror-impl",
+    "proc-macro2",
+    "quote",
+    "syn",
+    "unicode-ident",
+];
+
+#[test]
+fn the_spring_tire_and_driver_crates_need_nothing_but_error_derives() {
+    // They are plain arithmetic and logic: the only runtime dependency is `thiserror`.
+    let graph = normal_graph(&metadata());
+    for pure in ["airride-spring", "airride-tire", "airride-driver"] {
+        let deps = closure(&graph, pure);
+        let unexpected: Vec<_> = deps
+            .iter()
+            .filter(|name| !ERROR_DERIVE_CLOSURE.contains(&name.as_str()))
+            .collect();
+        assert!(unexpected.is_empty(), "{pure} pulls in {unexpected:?}");
+    }
+}
+
+#[test]
+fn the_simulator_knows_nothing_of_recorders_or_the_command_line() {
+    let graph = normal_graph(&metadata());
+    let deps = closure(&graph, "airride-sim");
+    for forbidden in ["airride-record", "airride-cli", "clap", "indicatif"] {
+        assert!(
+            !deps.contains(forbidden),
+            "airride-sim depends on {forbidden}"
+        );
+    }
+    assert!(
+        !deps
+            .iter()
+            .any(|d| d.starts_with("re_") || d.starts_with("rerun") || d.starts_with("mcap")),
+        "airride-sim depends on a recording crate"
+    );
+}
+
+#[test]
+fn the_file_formats_know_nothing_of_the_simulator_or_its_engine() {
+    let graph = normal_graph(&metadata());
+    let deps = closure(&graph, "airride-spec");
+    let offending: Vec<_> = deps
+        .iter()
+        .filter(|d| d.starts_with("airride-") || d.starts_with("rapier") || d.starts_with("parry"))
+        .collect();
+    assert!(
+        offending.is_empty(),
+        "airride-spec depends on {offending:?}"
+    );
+}
