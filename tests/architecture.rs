@@ -1,6 +1,6 @@
 //! Architecture rules, written as absences and checked on the resolved dependency graph.
 //!
-//! The pure crates (spring, tire, road, driver) are plain functions over plain structs: they
+//! The pure crates (spring, tire, road, driver, control, metrics) are plain functions over plain structs: they
 //! know nothing of the simulator, of each other, of file formats or of logging. Above them the
 //! arrows point one way: cli → record → sim → {spec, the pure crates, rapier}. This test walks
 //! each one's full normal-dependency closure (what `cargo metadata` resolves from Cargo.lock)
@@ -163,10 +163,16 @@ const ERROR_DERIVE_CLOSURE: &[&str] = &[
 ];
 
 #[test]
-fn the_spring_tire_and_driver_crates_need_nothing_but_error_derives() {
+fn the_arithmetic_crates_need_nothing_but_error_derives() {
     // They are plain arithmetic and logic: the only runtime dependency is `thiserror`.
     let graph = normal_graph(&metadata());
-    for pure in ["airride-spring", "airride-tire", "airride-driver"] {
+    for pure in [
+        "airride-spring",
+        "airride-tire",
+        "airride-driver",
+        "airride-control",
+        "airride-metrics",
+    ] {
         let deps = closure(&graph, pure);
         let unexpected: Vec<_> = deps
             .iter()

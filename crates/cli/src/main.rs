@@ -6,7 +6,10 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use airride_record::CsvWriter;
-use airride_sim::{RunModel, RunSummary, SimError, Simulation, Summarizer, ValvePolicy};
+use airride_sim::indexes::{self, RunIndexes};
+use airride_sim::{
+    Corner, RunModel, RunSummary, SimError, Simulation, StepRecord, Summarizer, ValveMode,
+};
 use clap::{Parser, Subcommand, ValueEnum};
 
 #[derive(Parser, Debug)]
@@ -48,6 +51,24 @@ enum Valves {
     Soft,
     /// Every valve closed: the hard spring.
     Hard,
+    /// The basic hardening logic: close above T1, open below T2.
+    Basic,
+    /// The paper's multichamber logic as published.
+    Paper,
+    /// airride's multichamber logic (early inversion detection, stroke-timed re-close).
+    Multichamber,
+}
+
+impl From<Valves> for ValveMode {
+    fn from(v: Valves) -> Self {
+        match v {
+            Valves::Soft => ValveMode::Soft,
+            Valves::Hard => ValveMode::Hard,
+            Valves::Basic => ValveMode::Basic,
+            Valves::Paper => ValveMode::Paper,
+            Valves::Multichamber => ValveMode::Multichamber,
+        }
+    }
 }
 
 /// Exit codes: 0 success, 1 the run failed (diverged, output not written), 2 bad input.
@@ -98,22 +119,26 @@ fn run(
         }
     };
     if let Some(v) = valves {
-        model = model.with_valves(match v {
-            Valves::Soft => ValvePolicy::Passive { open: true },
-            Valves::Hard => ValvePolicy::Passive { open: false },
-        });
+        model = match model.with_valves(v.into()) {
+            Ok(m) => m,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
     }
     let csv_path = csv.or_else(|| model.csv_path.clone());
     let model = Arc::new(model);
     let started = Instant::now();
     match simulate(&model, csv_path.as_ref()) {
-        Ok(summary) => {
+        Ok((summary, indexes)) => {
             print_summary(
                 &model,
                 &summary,
                 started.elapsed().as_secs_f64(),
                 csv_path.as_ref(),
             );
+            print_indexes(&indexes);
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -143,7 +168,10 @@ impl std::fmt::Display for RunError {
     }
 }
 
-fn simulate(model: &Arc<RunModel>, csv: Option<&PathBuf>) -> Result<RunSummary, RunError> {
+fn simulate(
+    model: &Arc<RunModel>,
+    csv: Option<&PathBuf>,
+) -> Result<(RunSummary, RunIndexes), RunError> {
     let mut sim = Simulation::new(Arc::clone(model)).map_err(RunError::Sim)?;
     let mut writer = csv
         .map(|p| CsvWriter::create(p))
@@ -152,10 +180,13 @@ fn simulate(model: &Arc<RunModel>, csv: Option<&PathBuf>) -> Result<RunSummary, 
     let mut summary = Summarizer::new(model.duration_secs);
     let every = u64::from(model.record_every_steps);
     let mut step = 0_u64;
+    let (_, total) = sim.progress();
+    let mut records: Vec<StepRecord> = Vec::with_capacity(total as usize);
     while !sim.is_finished() {
         let record = sim.step().map_err(RunError::Sim)?;
         step += 1;
         summary.add(record);
+        records.push(*record);
         if let Some(w) = writer.as_mut()
             && step.is_multiple_of(every)
         {
@@ -165,7 +196,44 @@ fn simulate(model: &Arc<RunModel>, csv: Option<&PathBuf>) -> Result<RunSummary, 
     if let Some(w) = writer {
         w.finish().map_err(RunError::Record)?;
     }
-    Ok(summary.finish())
+    Ok((
+        summary.finish(),
+        indexes::compute(&records, model.step_secs),
+    ))
+}
+
+fn print_indexes(ix: &RunIndexes) {
+    let deg = |v: Option<f64>| {
+        v.map_or("   -   ".to_owned(), |v| {
+            format!("{:7.3} deg", v.to_degrees())
+        })
+    };
+    let acc = |v: Option<f64>| v.map_or("   -   ".to_owned(), |v| format!("{v:7.3} m/s2"));
+    println!(
+        "  indexes  J_roll {} ({} phases)  J_pitch {}",
+        deg(ix.j_roll_rad),
+        ix.roll_phases,
+        deg(ix.j_pitch_rad)
+    );
+    println!(
+        "           J_z {}  (front axle {}, rear axle {})  Wk rms {}",
+        acc(ix.j_z_mps2),
+        acc(ix.j_z_front_mps2),
+        acc(ix.j_z_rear_mps2),
+        acc(ix.weighted_rms_az_mps2)
+    );
+    let switches: Vec<String> = Corner::ALL
+        .iter()
+        .map(|&c| {
+            let s = ix.switches[c];
+            format!("{c} {}/{}", s.closings, s.openings)
+        })
+        .collect();
+    println!(
+        "  valves   closings/openings {}   largest kick {:.0} N",
+        switches.join("  "),
+        ix.max_kick_n
+    );
 }
 
 fn print_summary(model: &RunModel, s: &RunSummary, wall_secs: f64, csv: Option<&PathBuf>) {

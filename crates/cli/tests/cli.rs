@@ -100,6 +100,44 @@ fn run_prints_a_summary_and_writes_the_csv() {
 }
 
 #[test]
+fn every_valve_mode_runs_and_prints_the_indexes() {
+    for mode in ["soft", "hard", "basic", "paper", "multichamber"] {
+        let o = airride(&[
+            "run",
+            "scenarios/paper-braking.toml",
+            "--valves",
+            mode,
+            "--set",
+            "duration_secs=5",
+        ]);
+        assert!(o.status.success(), "{mode}: {}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            out.contains(&format!("({mode} valves"))
+                && out.contains("J_pitch")
+                && out.contains("J_z"),
+            "{out}"
+        );
+    }
+}
+
+#[test]
+fn a_bad_controller_parameter_is_named() {
+    let o = airride(&[
+        "run",
+        "scenarios/paper-chicane.toml",
+        "--set",
+        "controller.t2_n=400",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("paper-chicane.toml") && e.contains("controller.t2_n"),
+        "{e}"
+    );
+}
+
+#[test]
 fn an_unknown_field_names_the_file_and_the_field_and_exits_2() {
     let o = airride(&["run", "scenarios/bump.toml", "--set", "road.frictionn=1"]);
     assert_eq!(o.status.code(), Some(2));

@@ -18,6 +18,9 @@ pub enum SimError {
         /// What is wrong, naming the link or joint.
         message: String,
     },
+    /// The valve controller refused an input (a non-finite ECU signal).
+    #[error(transparent)]
+    Control(#[from] airride_control::ControlError),
     /// A quantity became non-finite or left its physical range: the run stopped.
     #[error(
         "the run diverged at t = {time_s:.4} s in stage `{stage}`{}: {quantity} = {value}",

@@ -10,7 +10,9 @@
 
 pub mod articulation;
 mod corner;
+pub mod ecu;
 mod error;
+pub mod indexes;
 pub mod kinematics;
 pub mod physics;
 mod powertrain;
@@ -27,7 +29,7 @@ pub use corner::{Corner, PerCorner};
 pub use error::SimError;
 pub use powertrain::{WheelTorques, steer_angles, wheel_torques};
 pub use record::{CornerRecord, StepRecord};
-pub use run::{InitialState, RunModel, ValvePolicy};
+pub use run::{InitialState, RunModel, ValveMode, ValvePolicy};
 pub use sensors::SensorReadings;
 pub use simulation::{NoClock, Simulation, Stage, StageClock};
 pub use summary::{RunSummary, Summarizer};

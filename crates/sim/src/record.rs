@@ -23,6 +23,14 @@ pub struct CornerRecord {
     pub p_aux_pa: f64,
     /// Valve command: true for open.
     pub valve_open: bool,
+    /// The controller's fast load-transfer estimate for this corner [N], > 0 more load.
+    pub load_transfer_n: f64,
+    /// The controller's state code (0 soft, 1 hard, 2 waiting to open, 3 open for an
+    /// inversion).
+    pub controller_state: u8,
+    /// Kick force [N] on the step the valve opened: the spring-force jump the opening causes
+    /// (force on the equalised map minus the force before); 0 on every other step.
+    pub kick_force_n: f64,
     /// Tire force along the wheel heading [N].
     pub tire_fx_n: f64,
     /// Tire force to the wheel's left [N].
@@ -73,6 +81,11 @@ pub struct StepRecord {
     pub ay_mps2: f64,
     /// Vertical CoG acceleration, without gravity [m/s²].
     pub az_mps2: f64,
+    /// Vertical acceleration of the body above the front axle (at CoG height), without
+    /// gravity [m/s²]: front and rear kicks of opposite sign cancel at the CoG, not here.
+    pub az_front_mps2: f64,
+    /// The same above the rear axle [m/s²].
+    pub az_rear_mps2: f64,
     /// Steering-wheel angle [rad].
     pub steering_wheel_rad: f64,
     /// Mean front road-wheel angle [rad].

@@ -3,6 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
+use airride_control::{
+    BasicParams, ControlError, ControllerKind, EcuGeometry, MultichamberParams, ValveController,
+};
 use airride_driver::{
     Driver, DriverError, Interpolation, LateralControl, LongitudinalControl, PurePursuit,
     PurePursuitParams, SpeedController, SpeedControllerParams, TimeTable, Turn,
@@ -12,47 +15,165 @@ use airride_road::{
     ObstacleShape, Road, RoadDesc, TrackCorrelation, TrackLayout, TrackSelection,
 };
 use airride_spec::{
-    CorrelationSpec, InterpolationSpec, LoadedScenario, ObstacleProfileSpec, ObstacleSpec,
-    PathSpec, RoadSpec, ScenarioFile, SpecError, SpeedInputSpec, SteeringInputSpec, TableSpec,
-    TrackSpec, TurnSpec, ValveModeSpec,
+    ControllerSpec, CorrelationSpec, InterpolationSpec, LoadedScenario, ObstacleProfileSpec,
+    ObstacleSpec, PathSpec, RoadSpec, ScenarioFile, SpecError, SpeedInputSpec, SteeringInputSpec,
+    TableSpec, TrackSpec, TurnSpec, ValveModeSpec,
 };
 
-use crate::corner::PerCorner;
 use crate::error::SimError;
-use crate::sensors::SensorReadings;
 use crate::vehicle::VehicleModel;
 
-/// What the valves do. The handling controllers plug in here; they read only sensor readings.
+/// Which valve controller a run uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ValvePolicy {
-    /// Every valve always open (soft) or always closed (hard).
-    Passive {
-        /// True for open.
-        open: bool,
-    },
+pub enum ValveMode {
+    /// Every valve always open (soft).
+    Soft,
+    /// Every valve always closed (hard).
+    Hard,
+    /// The basic hardening logic.
+    Basic,
+    /// The paper's multichamber logic as published.
+    Paper,
+    /// airride's multichamber logic (early inversion detection, stroke-timed re-close).
+    Multichamber,
+}
+
+impl ValveMode {
+    /// All modes, in the order of comparisons and tables.
+    pub const ALL: [ValveMode; 5] = [
+        ValveMode::Soft,
+        ValveMode::Hard,
+        ValveMode::Basic,
+        ValveMode::Paper,
+        ValveMode::Multichamber,
+    ];
+
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ValveMode::Soft => "soft",
+            ValveMode::Hard => "hard",
+            ValveMode::Basic => "basic",
+            ValveMode::Paper => "paper",
+            ValveMode::Multichamber => "multichamber",
+        }
+    }
+
+    /// The mode called `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+impl From<ValveModeSpec> for ValveMode {
+    fn from(spec: ValveModeSpec) -> Self {
+        match spec {
+            ValveModeSpec::Soft => ValveMode::Soft,
+            ValveModeSpec::Hard => ValveMode::Hard,
+            ValveModeSpec::Basic => ValveMode::Basic,
+            ValveModeSpec::Paper => ValveMode::Paper,
+            ValveModeSpec::Multichamber => ValveMode::Multichamber,
+        }
+    }
+}
+
+/// What the valves do: a mode and its compiled controller. The controller reads only what the
+/// ECU measures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValvePolicy {
+    /// The mode.
+    pub mode: ValveMode,
+    /// The controller that carries it out.
+    pub controller: ValveController,
 }
 
 impl ValvePolicy {
-    /// The valve states the car starts with.
-    pub fn initial_open(&self) -> PerCorner<bool> {
-        match *self {
-            ValvePolicy::Passive { open } => PerCorner([open; 4]),
-        }
+    /// Compiles `mode` for an ECU that knows `geometry`, with the scenario's parameter
+    /// overrides. Parameters a mode does not use are ignored (so one scenario can be run with
+    /// every mode).
+    pub fn new(
+        mode: ValveMode,
+        geometry: EcuGeometry,
+        spec: &ControllerSpec,
+    ) -> Result<Self, ControlError> {
+        let kind = match mode {
+            ValveMode::Soft => ControllerKind::PassiveSoft,
+            ValveMode::Hard => ControllerKind::PassiveHard,
+            ValveMode::Basic => {
+                let d = BasicParams::paper();
+                ControllerKind::Basic(BasicParams {
+                    close_threshold_n: spec.t1_n.unwrap_or(d.close_threshold_n),
+                    open_threshold_n: spec.t2_n.unwrap_or(d.open_threshold_n),
+                    fast_cutoff_hz: spec.fast_cutoff_hz.unwrap_or(d.fast_cutoff_hz),
+                    min_switch_interval_secs: spec
+                        .min_switch_interval_secs
+                        .unwrap_or(d.min_switch_interval_secs),
+                })
+            }
+            ValveMode::Paper => {
+                ControllerKind::Multichamber(multichamber_params(MultichamberParams::paper(), spec))
+            }
+            ValveMode::Multichamber => {
+                ControllerKind::Multichamber(multichamber_params(airride_multichamber(), spec))
+            }
+        };
+        Ok(Self {
+            mode,
+            controller: ValveController::new(geometry, kind)?,
+        })
     }
 
-    /// The valve commands for this step, from the ECU's readings.
-    pub fn command(&self, _readings: &SensorReadings) -> PerCorner<bool> {
-        match *self {
-            ValvePolicy::Passive { open } => PerCorner([open; 4]),
-        }
-    }
-
-    /// A short name for summaries and file names: `soft`, `hard`.
+    /// The mode's name.
     pub fn name(&self) -> &'static str {
-        match *self {
-            ValvePolicy::Passive { open: true } => "soft",
-            ValvePolicy::Passive { open: false } => "hard",
-        }
+        self.mode.name()
+    }
+}
+
+/// airride's multichamber logic: the paper's, plus the refinements the full car needs. On the
+/// car the load estimate lags the steering by ~0.3 s and the stroke follows the load, so an
+/// inversion detected from the load comes when the stroke has already crossed: re-closing there
+/// traps the wrong air (worse than hard). The steering-wheel lead (a fast counter-steer past the
+/// centre) opens while the stroke is still on the side being left, and the committed re-close
+/// closes there, referenced to the new side.
+pub fn airride_multichamber() -> MultichamberParams {
+    MultichamberParams {
+        steering_lead: true,
+        steering_lead_min_rate_radps: 2.0,
+        steering_lead_min_angle_rad: 3f64.to_radians(),
+        lead_reclose: true,
+        ..MultichamberParams::improved()
+    }
+}
+
+fn multichamber_params(d: MultichamberParams, s: &ControllerSpec) -> MultichamberParams {
+    MultichamberParams {
+        close_threshold_n: s.t1_n.unwrap_or(d.close_threshold_n),
+        open_threshold_n: s.t2_n.unwrap_or(d.open_threshold_n),
+        inversion_threshold_n: s.t3_n.unwrap_or(d.inversion_threshold_n),
+        fast_cutoff_hz: s.fast_cutoff_hz.unwrap_or(d.fast_cutoff_hz),
+        slow_cutoff_hz: s.slow_cutoff_hz.unwrap_or(d.slow_cutoff_hz),
+        min_switch_interval_secs: s
+            .min_switch_interval_secs
+            .unwrap_or(d.min_switch_interval_secs),
+        kick_tolerance_m: s.kick_tolerance_m.unwrap_or(d.kick_tolerance_m),
+        backup_open_secs: s.backup_secs.unwrap_or(d.backup_open_secs),
+        kick_avoidance: s.kick_avoidance.unwrap_or(d.kick_avoidance),
+        inversion_management: s.inversion_management.unwrap_or(d.inversion_management),
+        early_inversion: s.early_inversion.unwrap_or(d.early_inversion),
+        inversion_horizon_secs: s.inversion_horizon_secs.unwrap_or(d.inversion_horizon_secs),
+        inversion_min_rate_n_per_s: s
+            .inversion_min_rate_n_per_s
+            .unwrap_or(d.inversion_min_rate_n_per_s),
+        inversion_confirm_n: s.inversion_confirm_n.unwrap_or(d.inversion_confirm_n),
+        steering_lead: s.steering_lead.unwrap_or(d.steering_lead),
+        steering_lead_min_rate_radps: s
+            .steering_lead_min_rate_radps
+            .unwrap_or(d.steering_lead_min_rate_radps),
+        stroke_timed_reclose: s.stroke_timed_reclose.unwrap_or(d.stroke_timed_reclose),
+        steering_lead_min_angle_rad: s
+            .steering_lead_min_angle_deg
+            .map_or(d.steering_lead_min_angle_rad, f64::to_radians),
+        lead_reclose: s.lead_reclose.unwrap_or(d.lead_reclose),
     }
 }
 
@@ -90,6 +211,10 @@ pub struct RunModel {
     pub gates: Vec<airride_driver::Gate>,
     /// What the valves do.
     pub valves: ValvePolicy,
+    /// What the ECU knows of the car.
+    pub ecu_geometry: EcuGeometry,
+    /// The scenario's controller parameters (kept so the run can be repeated with another mode).
+    pub controller_spec: ControllerSpec,
     /// Simulated time [s].
     pub duration_secs: f64,
     /// Integration step [s].
@@ -129,10 +254,17 @@ impl RunModel {
             vertical_velocity_mps: file.initial.vertical_velocity_mps,
         };
         let (driver, driver_path, gates) = build_driver(file, path, &vehicle, &initial)?;
-        let valves = match file.valves {
-            ValveModeSpec::Soft => ValvePolicy::Passive { open: true },
-            ValveModeSpec::Hard => ValvePolicy::Passive { open: false },
+        let e = &loaded.vehicle.file.ecu;
+        let ecu_geometry = EcuGeometry {
+            mass_kg: e.mass_kg.unwrap_or(vehicle.sprung_mass_kg),
+            cog_height_m: e.cog_height_m.unwrap_or(vehicle.design_cog_height_m),
+            wheelbase_m: e.wheelbase_m.unwrap_or(vehicle.wheelbase_m),
+            track_m: e.track_m.unwrap_or(vehicle.track_m),
         };
+        let controller_spec = file.controller;
+        let valves = ValvePolicy::new(file.valves.into(), ecu_geometry, &controller_spec)
+            .and_then(|v| v.controller.validate_for_dt(file.step_secs).map(|()| v))
+            .map_err(|e| controller_error(path, &loaded.vehicle.path, &e))?;
         Ok(Self {
             name: file.name.clone(),
             description: file.description.clone(),
@@ -143,6 +275,8 @@ impl RunModel {
             path: driver_path,
             gates,
             valves,
+            ecu_geometry,
+            controller_spec,
             duration_secs: file.duration_secs,
             step_secs: file.step_secs,
             seed: file.seed,
@@ -156,13 +290,35 @@ impl RunModel {
         })
     }
 
-    /// The same run with another valve policy.
-    pub fn with_valves(&self, valves: ValvePolicy) -> Self {
-        Self {
+    /// The same run with another valve mode (the scenario's controller parameters kept).
+    pub fn with_valves(&self, mode: ValveMode) -> Result<Self, SimError> {
+        let valves = ValvePolicy::new(mode, self.ecu_geometry, &self.controller_spec)
+            .map_err(|e| controller_error(&self.scenario_path, &self.scenario_path, &e))?;
+        Ok(Self {
             valves,
             ..self.clone()
-        }
+        })
     }
+}
+
+/// A controller parameter error, named as in the scenario's `[controller]` section or the
+/// vehicle's `[ecu]` section.
+fn controller_error(scenario: &Path, vehicle: &Path, e: &ControlError) -> SimError {
+    let message = e.to_string();
+    let param = match e {
+        ControlError::Parameter { parameter, .. } => *parameter,
+        _ => "controller",
+    };
+    let (path, field) = match param {
+        "controller" => (scenario, "controller".to_owned()),
+        p if p.starts_with("geometry.") => (vehicle, format!("ecu.{}", &p["geometry.".len()..])),
+        "close_threshold_n" => (scenario, "controller.t1_n".to_owned()),
+        "open_threshold_n" => (scenario, "controller.t2_n".to_owned()),
+        "inversion_threshold_n" => (scenario, "controller.t3_n".to_owned()),
+        "backup_open_secs" => (scenario, "controller.backup_secs".to_owned()),
+        other => (scenario, format!("controller.{other}")),
+    };
+    invalid(path, field, message)
 }
 
 fn invalid(path: &Path, field: impl Into<String>, rule: impl Into<String>) -> SimError {

@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use airride_control::{ControllerState, CornerReport, EcuInputs};
 use airride_driver::{DriverInputs, DriverState, VehicleObservation};
 use airride_spring::{AirSpringState, StrutForces};
 use airride_tire::TireState;
@@ -9,6 +10,7 @@ use rapier3d_f64::glamx::{DQuat, DVec3};
 
 use crate::articulation::Transform;
 use crate::corner::{Corner, PerCorner};
+use crate::ecu::EcuState;
 use crate::error::SimError;
 use crate::kinematics::Kinematics;
 use crate::physics::Physics;
@@ -80,7 +82,10 @@ pub struct Simulation {
     driver: DriverState,
     sensors: SensorState,
     readings: SensorReadings,
+    ecu: EcuState,
+    controller: ControllerState,
     cog_velocity_prev: DVec3,
+    axle_vz_prev: [f64; 2],
     time_s: f64,
     steps_done: u64,
     steps_total: u64,
@@ -141,13 +146,16 @@ impl Simulation {
         }
         let mut kin = Kinematics::new(vehicle);
         kin.update(vehicle, &physics);
-        let valve_open = run.valves.initial_open();
-        let springs = PerCorner::from_fn(|c| vehicle.struts[c].spring.static_state(valve_open[c]));
+        let controller = run.valves.controller.initial_state();
+        let valve_open = controller.valve_open();
+        let springs =
+            PerCorner::from_fn(|c| vehicle.struts[c].spring.static_state(valve_open[c.index()]));
         let sensors = SensorState::new(vehicle, &kin, run.seed);
         let steps_total = (run.duration_secs / run.step_secs).round() as u64;
         let driver = run.driver.initial_state();
         let mut sim = Self {
             cog_velocity_prev: kin.cog_velocity,
+            axle_vz_prev: [kin.cog_velocity.z; 2],
             run,
             physics,
             kin,
@@ -156,6 +164,8 @@ impl Simulation {
             driver,
             sensors,
             readings: SensorReadings::default(),
+            ecu: EcuState::default(),
+            controller,
             time_s: 0.0,
             steps_done: 0,
             steps_total,
@@ -219,8 +229,23 @@ impl Simulation {
         let observation = self.observation();
         let inputs = run.driver.update(&mut self.driver, &observation, dt);
         // Control: the valve commands, from the ECU's readings only.
-        let valve_open = run.valves.command(&self.readings);
+        let ecu_inputs = self.ecu_inputs(dt);
+        let reports = run
+            .valves
+            .controller
+            .update(&mut self.controller, &ecu_inputs, dt)?;
+        let valve_open = PerCorner(reports.map(|r| r.valve_open));
         clock.lap(Stage::DriverAndControl);
+        // Kick: what each opening valve is about to do to its spring force.
+        let kicks = PerCorner::from_fn(|c| {
+            let opening = valve_open[c] && !self.springs[c].valve_commanded_open();
+            let spring = &vehicle.struts[c].spring;
+            if opening {
+                spring.kick_if_opened_n(&self.springs[c], self.kin.corners[c].stroke_m)
+            } else {
+                0.0
+            }
+        });
         // Struts: valve and air transfer at this stroke, then spring, damper and stops.
         let struts = strut_forces(vehicle, &self.kin, &mut self.springs, &valve_open, dt);
         clock.lap(Stage::Struts);
@@ -250,9 +275,23 @@ impl Simulation {
         );
         clock.lap(Stage::Sense);
         self.check(&struts, &tires)?;
-        self.write_record(&inputs, &valve_open, &struts, &tires, &torques);
+        self.write_record(&inputs, &reports, &kicks, &struts, &tires, &torques);
         clock.lap(Stage::Record);
         Ok(&self.record)
+    }
+
+    /// What the ECU hands the valve controller: accelerations with gravity removed, strokes,
+    /// steering-wheel rate, at the time of the last readings.
+    fn ecu_inputs(&mut self, dt: f64) -> EcuInputs {
+        let signals = self.ecu.process(&self.run.vehicle, &self.readings, dt);
+        EcuInputs {
+            time_s: self.readings.time_s,
+            ax_mps2: signals.ax_mps2,
+            ay_mps2: signals.ay_mps2,
+            stroke_m: self.readings.stroke_m.0,
+            steering_wheel_rate_radps: signals.steering_wheel_rate_radps,
+            steering_wheel_rad: self.readings.steering_wheel_rad,
+        }
     }
 
     fn observation(&self) -> VehicleObservation {
@@ -366,7 +405,8 @@ impl Simulation {
     fn write_record(
         &mut self,
         inputs: &DriverInputs,
-        valve_open: &PerCorner<bool>,
+        reports: &[CornerReport; 4],
+        kicks: &PerCorner<f64>,
         struts: &PerCorner<StrutForces>,
         tires: &PerCorner<TireContact>,
         torques: &WheelTorques,
@@ -379,6 +419,24 @@ impl Simulation {
         let dt = self.physics.dt_secs();
         let a = yaw_frame * ((k.cog_velocity - self.cog_velocity_prev) / dt);
         self.cog_velocity_prev = k.cog_velocity;
+        // Body points above the axles at CoG height: their vertical velocity change.
+        let axle_x = |front: bool| {
+            let (a, b) = if front {
+                (Corner::FrontLeft, Corner::FrontRight)
+            } else {
+                (Corner::RearLeft, Corner::RearRight)
+            };
+            0.5 * (vehicle.corners[a].wheel_centre_in_chassis.x
+                + vehicle.corners[b].wheel_centre_in_chassis.x)
+        };
+        let point_vz = |x: f64| {
+            let r = k.chassis_rotation * DVec3::new(x, 0.0, 0.0);
+            (k.cog_velocity + k.chassis_angular_velocity.cross(r)).z
+        };
+        let (vz_front, vz_rear) = (point_vz(axle_x(true)), point_vz(axle_x(false)));
+        let az_front = (vz_front - self.axle_vz_prev[0]) / dt;
+        let az_rear = (vz_rear - self.axle_vz_prev[1]) / dt;
+        self.axle_vz_prev = [vz_front, vz_rear];
         let corners = PerCorner::from_fn(|c| {
             let kc = &k.corners[c];
             let spring = &vehicle.struts[c].spring;
@@ -392,7 +450,10 @@ impl Simulation {
                 end_stop_force_n: struts[c].end_stop_n,
                 p_main_pa: spring.main_pressure_pa(state, kc.stroke_m),
                 p_aux_pa: spring.aux_pressure_pa(state),
-                valve_open: valve_open[c],
+                valve_open: reports[c.index()].valve_open,
+                load_transfer_n: reports[c.index()].load_transfer_fast_n,
+                controller_state: reports[c.index()].state.code(),
+                kick_force_n: kicks[c],
                 tire_fx_n: tire.forces.fx_n,
                 tire_fy_n: tire.forces.fy_n,
                 tire_fz_n: tire.forces.fz_n,
@@ -418,6 +479,8 @@ impl Simulation {
             ax_mps2: a.x,
             ay_mps2: a.y,
             az_mps2: a.z,
+            az_front_mps2: az_front,
+            az_rear_mps2: az_rear,
             steering_wheel_rad: inputs.steering_wheel_rad,
             steer_rad: 0.5
                 * (k.corners[Corner::FrontLeft].steer_rad

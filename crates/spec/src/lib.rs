@@ -17,12 +17,12 @@ mod vehicle;
 pub use error::{Checker, SpecError};
 pub use load::{read_table, resolve, set_override};
 pub use scenario::{
-    CorrelationSpec, DriverSpec, InitialSpec, InterpolationSpec, LoadedScenario, MAX_DURATION_SECS,
-    ObstacleProfileSpec, ObstacleSpec, OutputSpec, PathSpec, RoadSpec, ScenarioFile,
-    SpeedInputSpec, SteeringInputSpec, TableSpec, TrackSpec, TurnSpec, ValveModeSpec,
+    ControllerSpec, CorrelationSpec, DriverSpec, InitialSpec, InterpolationSpec, LoadedScenario,
+    MAX_DURATION_SECS, ObstacleProfileSpec, ObstacleSpec, OutputSpec, PathSpec, RoadSpec,
+    ScenarioFile, SpeedInputSpec, SteeringInputSpec, TableSpec, TrackSpec, TurnSpec, ValveModeSpec,
 };
 pub use vehicle::{
-    AirSpringSpec, BrakeSpec, CornerNames, DamperSpec, DriveLayoutSpec, DriveSpec, EndStopSpec,
-    ImuSpec, JointNames, LoadedVehicle, SensorSpec, SteeringSpec, TireModelSpec, TireSpec,
-    ValveFlowSpec, ValveSpec, VehicleFile,
+    AirSpringSpec, BrakeSpec, CornerNames, DamperSpec, DriveLayoutSpec, DriveSpec, EcuSpec,
+    EndStopSpec, ImuSpec, JointNames, LoadedVehicle, SensorSpec, SteeringSpec, TireModelSpec,
+    TireSpec, ValveFlowSpec, ValveSpec, VehicleFile,
 };

@@ -244,6 +244,21 @@ pub struct SensorSpec {
     pub wheel_speed_noise_radps: f64,
 }
 
+/// What the suspension ECU knows of the car: the parameters of its load-transfer estimate.
+/// Omitted ones are taken from the model (sprung mass, design CoG height, wheelbase, track).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct EcuSpec {
+    /// Mass in the estimate [kg].
+    pub mass_kg: Option<f64>,
+    /// CoG height in the estimate [m].
+    pub cog_height_m: Option<f64>,
+    /// Wheelbase in the estimate [m].
+    pub wheelbase_m: Option<f64>,
+    /// Track in the estimate [m].
+    pub track_m: Option<f64>,
+}
+
 /// A vehicle file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -273,6 +288,9 @@ pub struct VehicleFile {
     /// The sensors.
     #[serde(default)]
     pub sensors: SensorSpec,
+    /// What the suspension ECU knows.
+    #[serde(default)]
+    pub ecu: EcuSpec,
 }
 
 /// A vehicle file as loaded: its content, where it came from, and the URDF path resolved.

@@ -329,6 +329,14 @@ impl AirSpring {
         sign * u
     }
 
+    /// The kick force [N] an opening would give now at `stroke_m`: the force once the chambers
+    /// have equalised (same stroke, same total air) minus the force now. Zero when the stroke is
+    /// back at the closing stroke (design note §7); negative when the corner is more compressed
+    /// than when it closed.
+    pub fn kick_if_opened_n(&self, state: &AirSpringState, stroke_m: f64) -> f64 {
+        self.force_on_soft_map(state.total_mass_kg, stroke_m) - self.force_n(state, stroke_m)
+    }
+
     /// The soft map [N]: the force at `stroke_m` with the valve open and the chambers at equal
     /// pressure, for the static air mass. The same curve whatever the switching history.
     pub fn soft_force_n(&self, stroke_m: f64) -> f64 {

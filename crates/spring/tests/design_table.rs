@@ -222,6 +222,15 @@ fn row_08_kick_at_opening_instantaneous() {
     assert_abs(before, 7379.9, 0.1, "F before opening");
     assert_abs(after, 6076.4, 0.1, "F after opening");
     assert_abs(after - before, -1303.5, 0.1, "kick");
+    // The kick an opening would give, predicted before opening.
+    let mut closed = closed_at_zero(&s);
+    s.step(&mut closed, z, false, 1e-3);
+    assert_abs(
+        s.kick_if_opened_n(&closed, z),
+        -1303.5,
+        0.1,
+        "predicted kick",
+    );
     assert_rel(
         after - before,
         soft_map_n(z) - hard_map_n(z, 0.0),

@@ -1,0 +1,80 @@
+use thiserror::Error;
+
+/// Why a controller could not be built or could not take a step.
+///
+/// Every variant names the quantity at fault as it is spelled in this crate's structs, so a
+/// caller can point the user at the field to fix.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ControlError {
+    /// A parameter of the geometry or of a controller broke a rule.
+    #[error("controller parameter `{parameter}` = {value} {rule}")]
+    Parameter {
+        /// The field name, e.g. `open_threshold_n` or `geometry.track_m`.
+        parameter: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The rule, phrased to follow the value: "must be < close_threshold_n = 300".
+        rule: String,
+    },
+    /// The step length is not a finite number > 0.
+    #[error("controller step dt_secs = {dt_secs} must be a finite number > 0")]
+    StepLength {
+        /// The offending step \[s\].
+        dt_secs: f64,
+    },
+    /// An ECU input is NaN or infinite; it would poison the filters for good.
+    #[error("ECU input `{quantity}` = {value} at t = {time_s} s is not finite")]
+    NonFiniteInput {
+        /// The input's name, e.g. `ay_mps2` or `stroke_m[2]`.
+        quantity: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The input's time stamp \[s\].
+        time_s: f64,
+    },
+}
+
+impl ControlError {
+    pub(crate) fn parameter(parameter: &'static str, value: f64, rule: impl Into<String>) -> Self {
+        Self::Parameter {
+            parameter,
+            value,
+            rule: rule.into(),
+        }
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive(parameter: &'static str, value: f64) -> Result<(), ControlError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ControlError::parameter(
+            parameter,
+            value,
+            "must be a finite number > 0",
+        ))
+    }
+}
+
+/// Checks that `value` is finite and not negative.
+pub(crate) fn non_negative(parameter: &'static str, value: f64) -> Result<(), ControlError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ControlError::parameter(
+            parameter,
+            value,
+            "must be a finite number >= 0",
+        ))
+    }
+}
+
+/// Checks a step length.
+pub(crate) fn step_length(dt_secs: f64) -> Result<(), ControlError> {
+    if dt_secs.is_finite() && dt_secs > 0.0 {
+        Ok(())
+    } else {
+        Err(ControlError::StepLength { dt_secs })
+    }
+}

@@ -1,0 +1,593 @@
+//! Controller (b): the multichamber-oriented logic (paper §V-B; controller.md §3). Its
+//! transition table is in the crate docs; the proposals are described on
+//! [`MultichamberParams`].
+
+use crate::basic::check_thresholds;
+use crate::corner::{
+    CloseReason, Closing, CornerMode, CornerSignals, CornerState, OpenReason, TIME_SLACK_SECS,
+    ValveEvent,
+};
+use crate::error::{ControlError, non_negative, positive};
+use crate::estimate::{DEFAULT_FAST_CUTOFF_HZ, DEFAULT_SLOW_CUTOFF_HZ, check_cutoffs};
+
+/// Parameters of the multichamber logic. Defaults ([`Self::paper`]) are the paper's values
+/// where it gives them and controller.md's proposals otherwise; the refinements are off.
+///
+/// # Proposals (off in [`Self::paper`])
+///
+/// **Early inversion detection** (`early_inversion`). In HARD or WAIT_OPEN with closing side
+/// s_c, an inversion is also declared, as if inv_evt were true, when all of these hold:
+///
+/// ```text
+/// −s_c·dF_fast/dt > inversion_min_rate_n_per_s           // heading to the other side, fast
+/// s_c·F_fast < inversion_horizon_secs·(−s_c·dF_fast/dt)  // predicted zero crossing:
+///                                                        // t_zc = −F/(dF/dt) < horizon
+///                                                        // (or already crossed)
+/// s_c·F_raw < −inversion_confirm_n                       // the unfiltered estimate is
+///                                                        // already on the other side
+/// ```
+///
+/// The first two are the predicted zero crossing of the fast estimate. They alone cannot tell
+/// an inversion from a brisk turn exit: a 5 m/s² turn released in 0.5 s unloads at 3.7 kN/s
+/// and reaches t_zc = 0.12 s at F_fast ≈ 440 N, exactly like a reversal, because the two share
+/// their past until the load reaches zero. The third condition is the difference: after an
+/// exit the unfiltered load stays at zero, in a reversal it goes through. F_raw leads F_fast by
+/// the fast filter's ~40 ms, so on a 0.5 Hz, 5 m/s² slalom the event comes 27 ms after the
+/// zero crossing of Ay instead of the paper test's 92 ms (tests/improvements.rs). F_raw is unfiltered: a noisy IMU
+/// calls for a larger `inversion_confirm_n`.
+///
+/// **Steering lead** (`steering_lead`). The steering-wheel rate δ̇ [rad/s] (positive turning
+/// left, ISO 8855) is mapped to each corner's lateral load sign: a left turn, δ̇ > 0, builds
+/// Ay > 0 and loads the right corners, so the lead of a corner is `lateral_sign·δ̇` (+δ̇ for FR
+/// and RR, −δ̇ for FL and RL). In HARD or WAIT_OPEN, `s_c·lead < −steering_lead_min_rate_radps`
+/// (the driver is moving the wheel, fast, towards unloading the side that closed the valve)
+/// declares an inversion. Edge-triggered: it fires once and re-arms when the condition is
+/// false, and a closing made while it holds does not fire it. It cannot tell a quick
+/// release of the wheel from a counter-steer, and it ignores longitudinal closings; it is a
+/// hook for full-car tuning, not a tuned detector.
+///
+/// Every detector feeds the same #2/#4 path: open now if dwell_ok, otherwise inv_pending.
+/// When several hold at once the reason reported is the paper's, then early, then lead.
+///
+/// **Stroke-timed re-close** (`stroke_timed_reclose`). Replaces #7 and #8. With s_c the side
+/// that closed the valve before the inversion, "new side" meaning `sign F = −s_c && |F| > T1`,
+/// at the first step with dwell_ok and every step after it:
+///
+/// | # | guard (with dwell_ok)                               | to       | action |
+/// |---|-----------------------------------------------------|----------|--------|
+/// | 7s | new side && s_c·z > 0 (stroke still on the old side) | HARD   | close; z_c = z; s_c = sign F |
+/// | 8s | new side && s_c·z ≤ 0 (stroke already crossed)       | SOFT   | flag "late"; #1 closes at once, reported as [`CloseReason::LateReclose`] |
+/// | 8w | not new side && s_c·z > 0 && s_c·F < 0               | INV_OPEN | wait, valve open |
+/// | 8e | otherwise                                            | SOFT   | none (as #8) |
+///
+/// Closing while the stroke is still on the old side traps the air of that side, and the
+/// shifted equilibrium (z_eq ≈ 0.55 z_c) then leans against the new manoeuvre. The closing
+/// instants are those of #7/#1 (up to one step in case 8s); what changes is that the re-close
+/// only follows a load on the new side and that late re-closes are visible in the events.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MultichamberParams {
+    /// T1, the closing threshold on |F_fast| \[N\]. Default 300 N (paper).
+    pub close_threshold_n: f64,
+    /// T2, the threshold on |F_fast| below which the opening is prepared \[N\], < T1. Default
+    /// 150 N (proposal; see [`crate::BasicParams::open_threshold_n`]).
+    pub open_threshold_n: f64,
+    /// T3, the minimum |F_fast| of an inversion \[N\]. Default 300 N (proposal, = T1: an
+    /// inversion matters only if the new manoeuvre would itself ask for HARD). Raise to
+    /// 400–500 N against false triggers on small oscillations.
+    pub inversion_threshold_n: f64,
+    /// Cut-off of F_fast \[Hz\]. Default 4 Hz (proposal).
+    pub fast_cutoff_hz: f64,
+    /// Cut-off of F_slow \[Hz\], < the fast one. Default 0.4 Hz (proposal).
+    pub slow_cutoff_hz: f64,
+    /// t_min, the minimum time between two valve changes \[s\], both ways. Default 0.1 s
+    /// (paper). It also sets how long INV_OPEN holds the valve open (the 8 mm valve
+    /// equalises in ~28 ms).
+    pub min_switch_interval_secs: f64,
+    /// tol, the kick-free stroke tolerance \[m\], ≥ 0. Default 2 mm (proposal): residual kick
+    /// ≤ ~90 N, about 4× a plausible stroke-sensor noise.
+    pub kick_tolerance_m: f64,
+    /// T_backup, the longest wait in WAIT_OPEN for a kick-free stroke \[s\]. Default 0.5 s
+    /// (proposal: about one period of the ~2 Hz closed-valve corner mode). Range 0.3–1 s.
+    pub backup_open_secs: f64,
+    /// Kick-force avoidance (paper, cycle (i)). Default on.
+    pub kick_avoidance: bool,
+    /// Manoeuvre-inversion management (paper, cycle (ii)). Default on.
+    pub inversion_management: bool,
+    /// Early inversion detection by the predicted zero crossing of F_fast (proposal).
+    /// Default off. Needs `inversion_management`.
+    pub early_inversion: bool,
+    /// Horizon of the predicted zero crossing \[s\]. Default 0.12 s.
+    pub inversion_horizon_secs: f64,
+    /// Minimum |dF_fast/dt| towards the other side [N/s]. Default 2000 N/s: a slow turn exit
+    /// is not an inversion.
+    pub inversion_min_rate_n_per_s: f64,
+    /// How far the unfiltered estimate must already be on the other side \[N\], ≥ 0. Default
+    /// 150 N (= T2).
+    pub inversion_confirm_n: f64,
+    /// Steering-wheel-rate lead signal (proposal). Default off. Needs `inversion_management`.
+    pub steering_lead: bool,
+    /// Minimum steering-wheel rate of the lead [rad/s]. Default 4 rad/s (≈ 230°/s, a brisk
+    /// lane change; ordinary driving stays below ~2 rad/s).
+    pub steering_lead_min_rate_radps: f64,
+    /// The steering lead also needs the wheel already turned past the centre towards the new
+    /// side by this angle \[rad\], ≥ 0 (0: the rate alone). Default 0 (the rate alone). With a
+    /// positive angle, a turn exit (the wheel returning to centre) is not taken for an
+    /// inversion.
+    pub steering_lead_min_angle_rad: f64,
+    /// Committed re-close (proposal): an inversion opened by the steering lead re-closes at the
+    /// first step with dwell_ok, on the stroke it then has, with s_c set to the side the lead
+    /// predicts (−s_c). The stroke is still on the side being left, so the trapped air shifts
+    /// the equilibrium against the new manoeuvre. Default off.
+    pub lead_reclose: bool,
+    /// Stroke-timed re-close after an inversion opening (proposal) instead of #7/#8.
+    /// Default off.
+    pub stroke_timed_reclose: bool,
+}
+
+impl Default for MultichamberParams {
+    /// Today the same as [`Self::paper`]. The default may later become a set tuned on the
+    /// full car; use `paper()` when the paper's logic is meant.
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+impl MultichamberParams {
+    /// The paper's logic as reconstructed in controller.md, with its defaults: T1 300 N,
+    /// T2 150 N, T3 300 N, 4 Hz / 0.4 Hz, t_min 100 ms, tol 2 mm, T_backup 0.5 s, both
+    /// features on, every refinement off.
+    pub const fn paper() -> Self {
+        Self {
+            close_threshold_n: 300.0,
+            open_threshold_n: 150.0,
+            inversion_threshold_n: 300.0,
+            fast_cutoff_hz: DEFAULT_FAST_CUTOFF_HZ,
+            slow_cutoff_hz: DEFAULT_SLOW_CUTOFF_HZ,
+            min_switch_interval_secs: 0.1,
+            kick_tolerance_m: 0.002,
+            backup_open_secs: 0.5,
+            kick_avoidance: true,
+            inversion_management: true,
+            early_inversion: false,
+            inversion_horizon_secs: 0.12,
+            inversion_min_rate_n_per_s: 2000.0,
+            inversion_confirm_n: 150.0,
+            steering_lead: false,
+            steering_lead_min_rate_radps: 4.0,
+            steering_lead_min_angle_rad: 0.0,
+            lead_reclose: false,
+            stroke_timed_reclose: false,
+        }
+    }
+
+    /// `paper()` with early inversion detection and the stroke-timed re-close on (the
+    /// steering lead stays off: it needs tuning on the full car). A proposal, not yet
+    /// assessed on the full car.
+    pub const fn improved() -> Self {
+        let mut p = Self::paper();
+        p.early_inversion = true;
+        p.stroke_timed_reclose = true;
+        p
+    }
+
+    /// Checks every field, switched on or not; the error names the first that breaks its
+    /// rule. The Nyquist rule on the cut-offs needs the step and is checked by the controller.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        check_thresholds(self.close_threshold_n, self.open_threshold_n)?;
+        positive("inversion_threshold_n", self.inversion_threshold_n)?;
+        check_cutoffs(self.fast_cutoff_hz, self.slow_cutoff_hz)?;
+        positive("min_switch_interval_secs", self.min_switch_interval_secs)?;
+        non_negative("kick_tolerance_m", self.kick_tolerance_m)?;
+        positive("backup_open_secs", self.backup_open_secs)?;
+        positive("inversion_horizon_secs", self.inversion_horizon_secs)?;
+        positive(
+            "inversion_min_rate_n_per_s",
+            self.inversion_min_rate_n_per_s,
+        )?;
+        non_negative("inversion_confirm_n", self.inversion_confirm_n)?;
+        positive(
+            "steering_lead_min_rate_radps",
+            self.steering_lead_min_rate_radps,
+        )?;
+        non_negative(
+            "steering_lead_min_angle_rad",
+            self.steering_lead_min_angle_rad,
+        )
+    }
+
+    /// The early-inversion condition for a corner closed on side `sign` (see module docs).
+    fn early_inversion_seen(&self, sign: f64, s: &CornerSignals) -> bool {
+        let towards = -sign * s.fast_rate_n_per_s;
+        self.early_inversion
+            && towards > self.inversion_min_rate_n_per_s
+            && sign * s.fast_n < self.inversion_horizon_secs * towards
+            && sign * s.raw_n < -self.inversion_confirm_n
+    }
+
+    /// The steering lead condition for a corner closed on side `sign`, latch not applied.
+    fn lead_seen(&self, sign: Option<f64>, s: &CornerSignals) -> bool {
+        self.steering_lead
+            && sign.is_some_and(|sc| {
+                sc * s.lead_radps < -self.steering_lead_min_rate_radps
+                    && (self.steering_lead_min_angle_rad == 0.0
+                        || sc * s.lead_angle_rad < -self.steering_lead_min_angle_rad)
+            })
+    }
+}
+
+fn sign_of(x: f64) -> f64 {
+    if x >= 0.0 { 1.0 } else { -1.0 }
+}
+
+/// One step of one corner.
+pub(crate) fn step(
+    p: &MultichamberParams,
+    c: &mut CornerState,
+    s: &CornerSignals,
+) -> Option<ValveEvent> {
+    let t = s.time_s;
+    let f = s.fast_n;
+    let load = f.abs();
+    let agreement = f * s.slow_n;
+    let closing_sign = c.closing.map(|k| k.sign);
+
+    // Signals (§3.3).
+    let inv_raw = agreement < 0.0 && load > p.inversion_threshold_n;
+    let inv_evt = inv_raw && c.inversion_armed && closing_sign.is_some_and(|sc| sign_of(f) != sc);
+    if agreement > 0.0 {
+        c.inversion_armed = true;
+    }
+    let lead = p.lead_seen(closing_sign, s);
+    if !lead {
+        c.lead_armed = true;
+    }
+    let dwell_ok = c.dwell_ok(t, p.min_switch_interval_secs);
+    let late = std::mem::take(&mut c.late_reclose);
+
+    match c.mode {
+        CornerMode::Soft => {
+            // #1
+            if load > p.close_threshold_n && dwell_ok {
+                close(p, c, s, agreement < 0.0);
+                let reason = if late {
+                    CloseReason::LateReclose
+                } else {
+                    CloseReason::LoadAboveThreshold
+                };
+                return Some(ValveEvent::Closed(reason));
+            }
+            None
+        }
+        CornerMode::Hard | CornerMode::WaitOpen => {
+            let Some(k) = c.closing else {
+                // Closed modes are entered only by a closing, which records z_c and s_c.
+                return None;
+            };
+            // #2, #4
+            if p.inversion_management {
+                let detected = c.inversion_pending.or_else(|| {
+                    if inv_evt {
+                        Some(OpenReason::Inversion)
+                    } else if p.early_inversion_seen(k.sign, s) {
+                        Some(OpenReason::EarlyInversion)
+                    } else if lead && c.lead_armed {
+                        Some(OpenReason::SteeringLead)
+                    } else {
+                        None
+                    }
+                });
+                if let Some(reason) = detected {
+                    if !dwell_ok {
+                        c.inversion_pending = Some(reason);
+                        return None;
+                    }
+                    c.open(t, CornerMode::InvOpen);
+                    c.inversion_reason = Some(reason);
+                    c.inversion_armed = false;
+                    c.inversion_pending = None;
+                    if reason == OpenReason::SteeringLead {
+                        c.lead_armed = false;
+                    }
+                    return Some(ValveEvent::Opened(reason));
+                }
+            }
+            if c.mode == CornerMode::Hard {
+                if !p.kick_avoidance {
+                    // #3 + #6 without the wait: the basic opening.
+                    if load < p.open_threshold_n && dwell_ok {
+                        c.open(t, CornerMode::Soft);
+                        return Some(ValveEvent::Opened(OpenReason::LoadBelowThreshold));
+                    }
+                } else if load < p.open_threshold_n {
+                    // #3
+                    c.mode = CornerMode::WaitOpen;
+                    c.wait_since_s = Some(t);
+                }
+                return None;
+            }
+            // #5
+            if load > p.close_threshold_n && sign_of(f) == k.sign {
+                c.mode = CornerMode::Hard;
+                return None;
+            }
+            // #6
+            let kick_ok = !p.kick_avoidance || k.kick_free(s.stroke_m, p.kick_tolerance_m);
+            let backup = c
+                .wait_since_s
+                .is_none_or(|t_w| t - t_w >= p.backup_open_secs - TIME_SLACK_SECS);
+            if dwell_ok && (kick_ok || backup) {
+                c.open(t, CornerMode::Soft);
+                let reason = if kick_ok {
+                    OpenReason::KickFree
+                } else {
+                    OpenReason::BackupTimer
+                };
+                return Some(ValveEvent::Opened(reason));
+            }
+            None
+        }
+        CornerMode::InvOpen => {
+            if !dwell_ok {
+                return None;
+            }
+            let old_sign = c.closing.map_or(sign_of(f), |k| k.sign);
+            if p.lead_reclose && c.inversion_reason == Some(OpenReason::SteeringLead) {
+                // Committed re-close: the lead predicted the new side; close on the stroke of
+                // the side being left, referenced to the new manoeuvre.
+                c.close(t, s.stroke_m, -old_sign);
+                c.inversion_armed = false;
+                c.inversion_pending = None;
+                c.inversion_reason = None;
+                c.lead_armed = false;
+                return Some(ValveEvent::Closed(CloseReason::InversionReclose));
+            }
+            if !p.stroke_timed_reclose {
+                // #7, #8
+                if load > p.close_threshold_n {
+                    close(p, c, s, agreement < 0.0);
+                    return Some(ValveEvent::Closed(CloseReason::InversionReclose));
+                }
+                c.mode = CornerMode::Soft;
+                return None;
+            }
+            let new_side = load > p.close_threshold_n && sign_of(f) == -old_sign;
+            let stroke_on_old_side = old_sign * s.stroke_m > 0.0;
+            match (new_side, stroke_on_old_side) {
+                // 7s
+                (true, true) => {
+                    close(p, c, s, agreement < 0.0);
+                    Some(ValveEvent::Closed(CloseReason::InversionReclose))
+                }
+                // 8s
+                (true, false) => {
+                    c.mode = CornerMode::Soft;
+                    c.late_reclose = true;
+                    None
+                }
+                // 8w: the new load is building while the stroke is still on the old side.
+                (false, true) if old_sign * f < 0.0 => None,
+                // 8e
+                _ => {
+                    c.mode = CornerMode::Soft;
+                    None
+                }
+            }
+        }
+    }
+}
+
+/// Closes the valve on this step's stroke and load and sets the latches for the new side:
+/// inv_armed false if the filters disagree (a closing during an inversion must not trigger
+/// #2 at once), the lead disarmed if it already holds for the new side.
+fn close(p: &MultichamberParams, c: &mut CornerState, s: &CornerSignals, disagree: bool) {
+    let k: Closing = c.close(s.time_s, s.stroke_m, s.fast_n);
+    c.inversion_armed = !disagree;
+    c.inversion_pending = None;
+    c.lead_armed = !p.lead_seen(Some(k.sign), s);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn signals(time_s: f64, fast_n: f64, slow_n: f64, stroke_m: f64) -> CornerSignals {
+        CornerSignals {
+            time_s,
+            raw_n: fast_n,
+            fast_n,
+            slow_n,
+            fast_rate_n_per_s: 0.0,
+            stroke_m,
+            lead_radps: 0.0,
+            lead_angle_rad: 0.0,
+        }
+    }
+
+    fn closed_at(stroke_m: f64, load_n: f64) -> CornerState {
+        let mut c = CornerState::new(CornerMode::Soft);
+        let p = MultichamberParams::paper();
+        let ev = step(&p, &mut c, &signals(0.0, load_n, load_n, stroke_m));
+        assert_eq!(
+            ev,
+            Some(ValveEvent::Closed(CloseReason::LoadAboveThreshold))
+        );
+        c
+    }
+
+    #[test]
+    fn wait_open_opens_at_the_kick_free_stroke() {
+        let p = MultichamberParams::paper();
+        let mut c = closed_at(0.007, 400.0);
+        assert_eq!(step(&p, &mut c, &signals(1.0, 100.0, 300.0, 0.012)), None);
+        assert_eq!(c.mode(), CornerMode::WaitOpen);
+        assert_eq!(
+            step(&p, &mut c, &signals(1.001, 100.0, 300.0, 0.00901)),
+            None
+        );
+        assert_eq!(
+            step(&p, &mut c, &signals(1.002, 100.0, 300.0, 0.00899)),
+            Some(ValveEvent::Opened(OpenReason::KickFree))
+        );
+    }
+
+    #[test]
+    fn wait_open_resumes_hard_on_the_same_side_only() {
+        let p = MultichamberParams::paper();
+        let mut c = closed_at(0.0, 400.0);
+        step(&p, &mut c, &signals(1.0, 100.0, 300.0, 0.01));
+        assert_eq!(c.mode(), CornerMode::WaitOpen);
+        step(&p, &mut c, &signals(1.001, 350.0, 300.0, 0.01));
+        assert_eq!(c.mode(), CornerMode::Hard);
+        assert_eq!(c.closing().unwrap().stroke_m, 0.0, "z_c is kept");
+    }
+
+    #[test]
+    fn inversion_inside_the_dwell_is_pending() {
+        let p = MultichamberParams::paper();
+        let mut c = closed_at(0.0, 400.0);
+        // Filters agree: armed.
+        step(&p, &mut c, &signals(0.01, 400.0, 200.0, 0.0));
+        // Disagree, opposite side, beyond T3, but only 50 ms after the closing.
+        assert_eq!(step(&p, &mut c, &signals(0.05, -350.0, 100.0, 0.0)), None);
+        assert_eq!(c.inversion_pending, Some(OpenReason::Inversion));
+        // Still pending when the inversion test no longer holds; opens at the dwell.
+        assert_eq!(step(&p, &mut c, &signals(0.099, -100.0, -100.0, 0.0)), None);
+        assert_eq!(
+            step(&p, &mut c, &signals(0.1, -100.0, -100.0, 0.0)),
+            Some(ValveEvent::Opened(OpenReason::Inversion))
+        );
+        assert_eq!(c.mode(), CornerMode::InvOpen);
+        assert!(!c.inversion_armed);
+    }
+
+    #[test]
+    fn closing_during_an_inversion_starts_disarmed() {
+        let p = MultichamberParams::paper();
+        let mut c = CornerState::new(CornerMode::Soft);
+        step(&p, &mut c, &signals(0.0, -400.0, 300.0, 0.0));
+        assert_eq!(c.mode(), CornerMode::Hard);
+        // Closed with s_c = −1 while F_slow > 0. The load flips to the other side with the
+        // filters still disagreeing: inv_raw holds, but the latch is not armed until the
+        // filters have agreed once, so #2 does not fire.
+        step(&p, &mut c, &signals(0.5, 400.0, -300.0, 0.0));
+        assert_eq!(c.mode(), CornerMode::Hard);
+    }
+
+    #[test]
+    fn inv_open_recloses_or_goes_soft_after_the_dwell() {
+        let p = MultichamberParams::paper();
+        let mut c = closed_at(0.0, 400.0);
+        step(&p, &mut c, &signals(0.2, 400.0, 200.0, 0.0));
+        step(&p, &mut c, &signals(0.3, -310.0, 100.0, 0.004));
+        assert_eq!(c.mode(), CornerMode::InvOpen);
+        assert_eq!(step(&p, &mut c, &signals(0.399, -800.0, 50.0, 0.0)), None);
+        assert_eq!(
+            step(&p, &mut c, &signals(0.4, -800.0, 50.0, -0.003)),
+            Some(ValveEvent::Closed(CloseReason::InversionReclose))
+        );
+        let k = c.closing().unwrap();
+        assert_eq!((k.stroke_m, k.sign), (-0.003, -1.0));
+
+        let mut c = closed_at(0.0, 400.0);
+        step(&p, &mut c, &signals(0.2, 400.0, 200.0, 0.0));
+        step(&p, &mut c, &signals(0.3, -310.0, 100.0, 0.004));
+        assert_eq!(step(&p, &mut c, &signals(0.4, -250.0, 50.0, 0.0)), None);
+        assert_eq!(c.mode(), CornerMode::Soft);
+    }
+
+    #[test]
+    fn stroke_timed_reclose_cases() {
+        let mut p = MultichamberParams::paper();
+        p.stroke_timed_reclose = true;
+        let inv_open = || {
+            let mut c = closed_at(0.0, 400.0);
+            step(&p, &mut c, &signals(0.2, 400.0, 200.0, 0.0));
+            step(&p, &mut c, &signals(0.3, -310.0, 100.0, 0.004));
+            assert_eq!(c.mode(), CornerMode::InvOpen);
+            c
+        };
+        // 7s: new side, stroke still compressed (old side).
+        let mut c = inv_open();
+        assert_eq!(
+            step(&p, &mut c, &signals(0.4, -800.0, 50.0, 0.001)),
+            Some(ValveEvent::Closed(CloseReason::InversionReclose))
+        );
+        // 8s: new side, stroke already extended: SOFT, then #1 closes late at the next step.
+        let mut c = inv_open();
+        assert_eq!(step(&p, &mut c, &signals(0.4, -800.0, 50.0, -0.001)), None);
+        assert_eq!(c.mode(), CornerMode::Soft);
+        assert_eq!(
+            step(&p, &mut c, &signals(0.401, -805.0, 50.0, -0.0011)),
+            Some(ValveEvent::Closed(CloseReason::LateReclose))
+        );
+        // 8w: new load building (below T1), stroke on the old side: wait open; then 7s.
+        let mut c = inv_open();
+        assert_eq!(step(&p, &mut c, &signals(0.4, -200.0, 50.0, 0.002)), None);
+        assert_eq!(c.mode(), CornerMode::InvOpen);
+        assert_eq!(
+            step(&p, &mut c, &signals(0.41, -320.0, 50.0, 0.001)),
+            Some(ValveEvent::Closed(CloseReason::InversionReclose))
+        );
+        // 8e: load back on the old side: SOFT as #8; a later #1 is an ordinary closing.
+        let mut c = inv_open();
+        assert_eq!(step(&p, &mut c, &signals(0.4, 200.0, 50.0, 0.002)), None);
+        assert_eq!(c.mode(), CornerMode::Soft);
+        assert_eq!(
+            step(&p, &mut c, &signals(0.5, 350.0, 50.0, 0.002)),
+            Some(ValveEvent::Closed(CloseReason::LoadAboveThreshold))
+        );
+    }
+
+    #[test]
+    fn early_inversion_condition() {
+        let mut p = MultichamberParams::paper();
+        p.early_inversion = true;
+        let s = |fast_n: f64, rate: f64, raw_n: f64| CornerSignals {
+            time_s: 1.0,
+            raw_n,
+            fast_n,
+            slow_n: 500.0,
+            fast_rate_n_per_s: rate,
+            stroke_m: 0.0,
+            lead_radps: 0.0,
+            lead_angle_rad: 0.0,
+        };
+        // s_c = +1: F 500 N falling at 5000 N/s: t_zc = 0.1 s < 0.12 s; raw at −200 N.
+        assert!(p.early_inversion_seen(1.0, &s(500.0, -5000.0, -200.0)));
+        // t_zc = 0.13 s.
+        assert!(!p.early_inversion_seen(1.0, &s(650.0, -5000.0, -200.0)));
+        // Too slow.
+        assert!(!p.early_inversion_seen(1.0, &s(100.0, -1900.0, -200.0)));
+        // The unfiltered load has not gone through: a turn exit.
+        assert!(!p.early_inversion_seen(1.0, &s(300.0, -5000.0, -100.0)));
+        // Already crossed counts.
+        assert!(p.early_inversion_seen(1.0, &s(-50.0, -5000.0, -400.0)));
+        // Mirrored for s_c = −1.
+        assert!(p.early_inversion_seen(-1.0, &s(-500.0, 5000.0, 200.0)));
+        p.early_inversion = false;
+        assert!(!p.early_inversion_seen(1.0, &s(500.0, -5000.0, -200.0)));
+    }
+
+    #[test]
+    fn validation_names_parameter_and_rule() {
+        assert!(MultichamberParams::paper().validate().is_ok());
+        assert!(MultichamberParams::improved().validate().is_ok());
+        type Breaks = fn(&mut MultichamberParams);
+        let cases: [(Breaks, &str); 6] = [
+            (|p| p.open_threshold_n = 400.0, "open_threshold_n"),
+            (|p| p.inversion_threshold_n = 0.0, "inversion_threshold_n"),
+            (|p| p.slow_cutoff_hz = 5.0, "slow_cutoff_hz"),
+            (|p| p.backup_open_secs = -1.0, "backup_open_secs"),
+            (|p| p.kick_tolerance_m = f64::NAN, "kick_tolerance_m"),
+            (|p| p.inversion_horizon_secs = 0.0, "inversion_horizon_secs"),
+        ];
+        for (breaks, name) in cases {
+            let mut p = MultichamberParams::paper();
+            breaks(&mut p);
+            match p.validate() {
+                Err(ControlError::Parameter { parameter, .. }) => assert_eq!(parameter, name),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+    }
+}

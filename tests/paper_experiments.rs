@@ -1,0 +1,113 @@
+//! The paper's experiments on the whole car, every valve mode. These record what the physics of
+//! the full 3D car gives; they assert only what holds, with the measured numbers beside them.
+
+mod support;
+
+use airride_sim::indexes::{self, RunIndexes};
+use airride_sim::{Corner, ValveMode};
+use support::*;
+
+fn run_mode(scenario: &str, mode: ValveMode) -> RunIndexes {
+    let model = load(&bundled(scenario), &[])
+        .with_valves(mode)
+        .expect("mode compiles");
+    let dt = model.step_secs;
+    let records = run(model).expect("runs");
+    indexes::compute(&records, dt)
+}
+
+#[test]
+fn every_controller_keeps_the_minimum_switching_interval_on_every_corner() {
+    for scenario in [
+        "paper-chicane",
+        "paper-braking",
+        "mixed-brake-turn",
+        "double-lane-change",
+    ] {
+        for mode in ValveMode::ALL {
+            let ix = run_mode(scenario, mode);
+            for c in Corner::ALL {
+                if let Some(min) = ix.switches[c].min_interval_secs {
+                    assert!(
+                        min >= 0.1 - 1e-9,
+                        "{scenario} {}: {c} switched {min:.4} s apart",
+                        mode.name()
+                    );
+                }
+                if matches!(mode, ValveMode::Soft | ValveMode::Hard) {
+                    assert_eq!(
+                        ix.switches[c].openings + ix.switches[c].closings,
+                        0,
+                        "passive never switches"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn chicane_multichamber_rolls_less_than_the_passive_hard_car() {
+    let hard = run_mode("paper-chicane", ValveMode::Hard)
+        .j_roll_rad
+        .expect("held phases");
+    let soft = run_mode("paper-chicane", ValveMode::Soft)
+        .j_roll_rad
+        .expect("held phases");
+    let basic = run_mode("paper-chicane", ValveMode::Basic)
+        .j_roll_rad
+        .expect("held phases");
+    let paper = run_mode("paper-chicane", ValveMode::Paper)
+        .j_roll_rad
+        .expect("held phases");
+    let multi = run_mode("paper-chicane", ValveMode::Multichamber);
+    let multi_roll = multi.j_roll_rad.expect("held phases");
+    eprintln!(
+        "chicane J_roll / hard: soft {:.3}, basic {:.3}, paper {:.3}, multichamber {:.3} (hard {:.3} deg); largest kick {:.0} N",
+        soft / hard,
+        basic / hard,
+        paper / hard,
+        multi_roll / hard,
+        hard.to_degrees(),
+        multi.max_kick_n
+    );
+    // Soft rolls most; the basic logic never beats hard (the paper says so too): each re-close
+    // after an inversion happens when the stroke has already crossed to the new side.
+    assert!(soft > 1.5 * hard);
+    assert!(basic >= hard, "basic {basic} vs hard {hard}");
+    // The paper's logic as published detects the inversion from the load estimate, which lags
+    // the steering by ~0.3 s on this car: it opens kick-free at the zero crossing like basic.
+    assert!(
+        (paper / basic - 1.0).abs() < 0.02,
+        "paper {paper} vs basic {basic}"
+    );
+    // airride's multichamber logic re-closes on the side being left: more than the paper's
+    // 12 % below full hard (measured −24 %).
+    assert!(
+        multi_roll < 0.88 * hard,
+        "multichamber {multi_roll} vs hard {hard}"
+    );
+}
+
+#[test]
+fn valve_logic_keeps_the_soft_ride_on_a_rough_road() {
+    let ride = |mode| {
+        let model = load(&bundled("rough-road"), &[("duration_secs", "8.0")])
+            .with_valves(mode)
+            .expect("mode");
+        let dt = model.step_secs;
+        indexes::compute(&run(model).expect("runs"), dt)
+            .weighted_rms_az_mps2
+            .expect("a_w")
+    };
+    let (soft, hard, multi) = (
+        ride(ValveMode::Soft),
+        ride(ValveMode::Hard),
+        ride(ValveMode::Multichamber),
+    );
+    eprintln!("rough road Wk rms: soft {soft:.4}, hard {hard:.4}, multichamber {multi:.4} m/s²");
+    // On a straight rough road there is no maneuver: the valves stay open and the car rides
+    // like the soft one, clearly better than the hard one.
+    assert!(soft < hard, "soft {soft} vs hard {hard}");
+    assert_rel(multi, soft, 0.02, "multichamber ride vs soft");
+}
