@@ -60,8 +60,11 @@ fn chicane_multichamber_rolls_less_than_the_passive_hard_car() {
     let paper = run_mode("paper-chicane", ValveMode::Paper)
         .j_roll_rad
         .expect("held phases");
+    let hard_ix = run_mode("paper-chicane", ValveMode::Hard);
     let multi = run_mode("paper-chicane", ValveMode::Multichamber);
     let multi_roll = multi.j_roll_rad.expect("held phases");
+    let normalized = multi.normalized_by(&hard_ix);
+    assert!((normalized.j_roll.expect("ratio") - multi_roll / hard).abs() < 1e-12);
     eprintln!(
         "chicane J_roll / hard: soft {:.3}, basic {:.3}, paper {:.3}, multichamber {:.3} (hard {:.3} deg); largest kick {:.0} N",
         soft / hard,
@@ -82,7 +85,7 @@ fn chicane_multichamber_rolls_less_than_the_passive_hard_car() {
         "paper {paper} vs basic {basic}"
     );
     // airride's multichamber logic re-closes on the side being left: more than the paper's
-    // 12 % below full hard (measured −24 %).
+    // 12 % below full hard (measured −31 %).
     assert!(
         multi_roll < 0.88 * hard,
         "multichamber {multi_roll} vs hard {hard}"
@@ -110,4 +113,64 @@ fn valve_logic_keeps_the_soft_ride_on_a_rough_road() {
     // like the soft one, clearly better than the hard one.
     assert!(soft < hard, "soft {soft} vs hard {hard}");
     assert_rel(multi, soft, 0.02, "multichamber ride vs soft");
+}
+
+#[test]
+fn braking_hardening_pitches_less_and_kick_avoidance_bounds_the_kick() {
+    let soft = run_mode("paper-braking", ValveMode::Soft);
+    let hard = run_mode("paper-braking", ValveMode::Hard);
+    let basic = run_mode("paper-braking", ValveMode::Basic);
+    let multi = run_mode("paper-braking", ValveMode::Multichamber);
+    let pitch = |ix: &RunIndexes| ix.j_pitch_rad.expect("a held brake");
+    let jz = |ix: &RunIndexes| ix.j_z_mps2.expect("an opening or an input end");
+    eprintln!(
+        "braking J_pitch / hard: soft {:.3}, basic {:.3}, multichamber {:.3}; J_z / soft: basic {:.3}, multichamber {:.3}; kicks basic {:.0} N, multichamber {:.0} N",
+        pitch(&soft) / pitch(&hard),
+        pitch(&basic) / pitch(&hard),
+        pitch(&multi) / pitch(&hard),
+        jz(&basic) / jz(&soft),
+        jz(&multi) / jz(&soft),
+        basic.max_kick_n,
+        multi.max_kick_n
+    );
+    // Hardening while braking: the controlled car pitches far less than the soft one (it
+    // closes at T1, so it pitches a little more than the car that is hard from the start).
+    assert!(pitch(&multi) < 0.75 * pitch(&soft));
+    assert!(
+        pitch(&multi) <= pitch(&basic) * (1.0 + 1e-9),
+        "multichamber J_pitch no worse than basic"
+    );
+    assert!(
+        jz(&multi) <= 1.05 * jz(&soft),
+        "multichamber J_z no worse than soft within 5 %"
+    );
+    // Why the basic logic's J_z is not above the soft car's here (the paper reports +35 %):
+    // with 0.3 s ramps the stroke follows the load, so the valves reopen within ~2 mm of their
+    // closing stroke and the kick stays near (T1 − T2)(1 − k_soft/k_hard) ≈ 80 N.
+    assert!(
+        basic.max_kick_n < 100.0,
+        "basic kick {:.0} N",
+        basic.max_kick_n
+    );
+
+    // A fast release (50 ms) leaves the stroke behind the load: the basic logic opens away from
+    // the closing stroke, and kick avoidance waits for it.
+    let fast = |mode| {
+        let release = ("driver.speed.brake.times_s", "[0.0, 1.0, 1.3, 4.3, 4.35]");
+        let model = load(&bundled("paper-braking"), &[release])
+            .with_valves(mode)
+            .expect("mode");
+        let dt = model.step_secs;
+        indexes::compute(&run(model).expect("runs"), dt)
+    };
+    let (basic_fast, multi_fast) = (fast(ValveMode::Basic), fast(ValveMode::Multichamber));
+    eprintln!(
+        "fast release: largest kick basic {:.0} N, multichamber {:.0} N",
+        basic_fast.max_kick_n, multi_fast.max_kick_n
+    );
+    assert!(basic_fast.max_kick_n > 150.0);
+    assert!(
+        multi_fast.max_kick_n < 0.7 * basic_fast.max_kick_n,
+        "kick avoidance"
+    );
 }

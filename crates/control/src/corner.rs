@@ -180,6 +180,9 @@ pub struct CornerState {
     pub(crate) inversion_pending: Option<OpenReason>,
     /// Why the valve is open in INV_OPEN.
     pub(crate) inversion_reason: Option<OpenReason>,
+    /// Time of a committed re-close whose new manoeuvre has not arrived yet (the load has not
+    /// yet passed T1 on the side s_c predicts).
+    pub(crate) committed_since_s: Option<f64>,
     /// The edge-trigger latch of the steering lead.
     pub(crate) lead_armed: bool,
     /// Set by a stroke-timed INV_OPEN that found the stroke already on the new side;
@@ -197,6 +200,7 @@ impl CornerState {
             inversion_armed: false,
             inversion_pending: None,
             inversion_reason: None,
+            committed_since_s: None,
             lead_armed: false,
             late_reclose: false,
         }
@@ -239,6 +243,7 @@ impl CornerState {
         self.mode = CornerMode::Hard;
         self.closing = Some(closing);
         self.last_switch_s = Some(time_s);
+        self.committed_since_s = None;
         closing
     }
 
@@ -247,6 +252,7 @@ impl CornerState {
         debug_assert!(mode.valve_open());
         self.mode = mode;
         self.last_switch_s = Some(time_s);
+        self.committed_since_s = None;
     }
 }
 

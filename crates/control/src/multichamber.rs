@@ -291,6 +291,18 @@ pub(crate) fn step(
                     return Some(ValveEvent::Opened(reason));
                 }
             }
+            // A committed re-close waits for its new manoeuvre: while the load crosses zero on
+            // its way to the predicted side, |F| < T2 is not the end of a manoeuvre (#3 waits),
+            // until the load passes T1 on that side or the backup time passes without it.
+            if let Some(since) = c.committed_since_s {
+                let arrived = k.sign * f > p.close_threshold_n;
+                let expired = t - since >= p.backup_open_secs - TIME_SLACK_SECS;
+                if arrived || expired {
+                    c.committed_since_s = None;
+                } else if c.mode == CornerMode::Hard {
+                    return None;
+                }
+            }
             if c.mode == CornerMode::Hard {
                 if !p.kick_avoidance {
                     // #3 + #6 without the wait: the basic opening.
@@ -339,6 +351,7 @@ pub(crate) fn step(
                 c.inversion_pending = None;
                 c.inversion_reason = None;
                 c.lead_armed = false;
+                c.committed_since_s = Some(t);
                 return Some(ValveEvent::Closed(CloseReason::InversionReclose));
             }
             if !p.stroke_timed_reclose {

@@ -8,24 +8,28 @@ use airride_sim::{Corner, CornerRecord, StepRecord};
 
 use crate::{AtomicFile, RecordError};
 
-const VEHICLE_COLUMNS: &[&str] = &[
-    "time_s",
-    "x_m",
-    "y_m",
-    "z_m",
-    "vx_mps",
-    "vy_mps",
-    "yaw_rate_radps",
-    "roll_rad",
-    "pitch_rad",
-    "yaw_rad",
-    "ax_mps2",
-    "ay_mps2",
-    "az_mps2",
-    "steer_rad",
-    "steering_wheel_rad",
-    "throttle",
-    "brake",
+type VehicleColumn = (&'static str, fn(&StepRecord) -> f64);
+
+const VEHICLE_COLUMNS: &[VehicleColumn] = &[
+    ("time_s", |r| r.time_s),
+    ("x_m", |r| r.position_m[0]),
+    ("y_m", |r| r.position_m[1]),
+    ("z_m", |r| r.position_m[2]),
+    ("vx_mps", |r| r.vx_mps),
+    ("vy_mps", |r| r.vy_mps),
+    ("yaw_rate_radps", |r| r.yaw_rate_radps),
+    ("roll_rad", |r| r.roll_rad),
+    ("pitch_rad", |r| r.pitch_rad),
+    ("yaw_rad", |r| r.yaw_rad),
+    ("ax_mps2", |r| r.ax_mps2),
+    ("ay_mps2", |r| r.ay_mps2),
+    ("az_mps2", |r| r.az_mps2),
+    ("az_front_mps2", |r| r.az_front_mps2),
+    ("az_rear_mps2", |r| r.az_rear_mps2),
+    ("steer_rad", |r| r.steer_rad),
+    ("steering_wheel_rad", |r| r.steering_wheel_rad),
+    ("throttle", |r| r.throttle),
+    ("brake", |r| r.brake),
 ];
 
 type CornerColumn = (&'static str, fn(&CornerRecord) -> f64);
@@ -52,7 +56,10 @@ const CORNER_COLUMNS: &[CornerColumn] = &[
 
 /// The CSV header: vehicle columns, then each corner quantity for fl, fr, rl, rr.
 pub fn csv_header() -> String {
-    let mut names: Vec<String> = VEHICLE_COLUMNS.iter().map(|s| (*s).to_owned()).collect();
+    let mut names: Vec<String> = VEHICLE_COLUMNS
+        .iter()
+        .map(|(n, _)| (*n).to_owned())
+        .collect();
     for (name, _) in CORNER_COLUMNS {
         for c in Corner::ALL {
             names.push(format!("{name}_{}", c.key()));
@@ -86,30 +93,11 @@ impl CsvWriter {
         use std::fmt::Write as _;
         let line = &mut self.line;
         line.clear();
-        let vehicle = [
-            r.time_s,
-            r.position_m[0],
-            r.position_m[1],
-            r.position_m[2],
-            r.vx_mps,
-            r.vy_mps,
-            r.yaw_rate_radps,
-            r.roll_rad,
-            r.pitch_rad,
-            r.yaw_rad,
-            r.ax_mps2,
-            r.ay_mps2,
-            r.az_mps2,
-            r.steer_rad,
-            r.steering_wheel_rad,
-            r.throttle,
-            r.brake,
-        ];
-        for (i, v) in vehicle.iter().enumerate() {
+        for (i, (_, get)) in VEHICLE_COLUMNS.iter().enumerate() {
             if i > 0 {
                 line.push(',');
             }
-            let _ = write!(line, "{v}");
+            let _ = write!(line, "{}", get(r));
         }
         for (_, get) in CORNER_COLUMNS {
             for c in Corner::ALL {

@@ -170,3 +170,84 @@ pub fn compute(records: &[StepRecord], dt: f64) -> RunIndexes {
     out.weighted_rms_az_mps2 = weighted_rms(&az, dt).ok();
     out
 }
+
+/// A run's indexes divided by the passive-hard car's on the same maneuver (`None` where either
+/// run lacks the index or the reference is zero).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NormalizedIndexes {
+    /// J_φ / J_φ,hard.
+    pub j_roll: Option<f64>,
+    /// J_θ / J_θ,hard.
+    pub j_pitch: Option<f64>,
+    /// J_z / J_z,hard at the CoG.
+    pub j_z: Option<f64>,
+    /// The same above the front axle.
+    pub j_z_front: Option<f64>,
+    /// The same above the rear axle.
+    pub j_z_rear: Option<f64>,
+    /// Wk-weighted rms / the hard car's.
+    pub weighted_rms_az: Option<f64>,
+}
+
+impl RunIndexes {
+    /// These indexes normalized by `hard`'s, the passive-hard car on the same maneuver.
+    pub fn normalized_by(&self, hard: &RunIndexes) -> NormalizedIndexes {
+        let ratio = |a: Option<f64>, b: Option<f64>| {
+            a.zip(b)
+                .and_then(|(a, b)| airride_metrics::normalized(a, b))
+        };
+        NormalizedIndexes {
+            j_roll: ratio(self.j_roll_rad, hard.j_roll_rad),
+            j_pitch: ratio(self.j_pitch_rad, hard.j_pitch_rad),
+            j_z: ratio(self.j_z_mps2, hard.j_z_mps2),
+            j_z_front: ratio(self.j_z_front_mps2, hard.j_z_front_mps2),
+            j_z_rear: ratio(self.j_z_rear_mps2, hard.j_z_rear_mps2),
+            weighted_rms_az: ratio(self.weighted_rms_az_mps2, hard.weighted_rms_az_mps2),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn held_phases_are_found_in_a_chicane_like_input() {
+        let dt = 0.01;
+        let times: Vec<f64> = (0..1000).map(|i| f64::from(i) * dt).collect();
+        // 0 until 1 s, +1 from 1 to 4 s, a ramp, −1 from 4.5 to 8 s, then 0.
+        let signal: Vec<f64> = times
+            .iter()
+            .map(|&t| match t {
+                t if t < 1.0 => 0.0,
+                t if t < 4.0 => 1.0,
+                t if t < 4.5 => 1.0 - 4.0 * (t - 4.0),
+                t if t < 8.0 => -1.0,
+                _ => 0.0,
+            })
+            .collect();
+        let phases = held_phases(&times, &signal, 1e-6, 1.0);
+        assert_eq!(phases.len(), 2, "{phases:?}");
+        // The ramp starts at 1.0 itself, so the first phase ends on its first sample, 4.00 s.
+        assert!((phases[0].0 - 1.0).abs() < 1e-9 && (phases[0].1 - 4.0).abs() < 1e-9);
+        assert!((phases[1].0 - 4.5).abs() < 1e-9 && (phases[1].1 - 7.99).abs() < 1e-9);
+    }
+
+    #[test]
+    fn normalization_divides_by_the_hard_car() {
+        let hard = RunIndexes {
+            j_roll_rad: Some(0.04),
+            j_z_mps2: Some(0.0),
+            ..RunIndexes::default()
+        };
+        let other = RunIndexes {
+            j_roll_rad: Some(0.03),
+            j_z_mps2: Some(0.1),
+            ..RunIndexes::default()
+        };
+        let n = other.normalized_by(&hard);
+        assert!((n.j_roll.unwrap() - 0.75).abs() < 1e-12);
+        assert_eq!(n.j_z, None, "a zero reference gives no ratio");
+        assert_eq!(n.j_pitch, None);
+    }
+}
