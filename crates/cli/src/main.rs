@@ -42,6 +42,59 @@ enum Command {
         /// prefix, a vehicle field (`vehicle.damper.rebound_n_s_per_m=2000`). Repeatable.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
+        /// Print the summary and indexes as one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run every combination of scenarios, valve modes and swept parameters on N threads.
+    #[command(
+        after_help = "Examples:\n  airride batch scenarios/paper-chicane.toml scenarios/paper-braking.toml \\\n      --valves soft,hard,basic,paper,multichamber --out out/paper\n  \
+        airride batch scenarios/paper-chicane.toml --valves multichamber \\\n      --sweep controller.t1_n=200,300,400 --jobs 2 --out out/t1\n  \
+        airride batch scenarios/*.toml --shard 2/3 --out out/shard2   # then: airride merge --out out/all out/shard*\n\n\
+        Writes OUT/summary.csv, OUT/summary.json, OUT/summary.md and OUT/runs/<id>.csv. A failed run is\n\
+        reported in the summary with its error; the others complete; the exit code is then 1."
+    )]
+    Batch {
+        /// Scenario files.
+        #[arg(required = true)]
+        scenarios: Vec<PathBuf>,
+        /// Valve modes to run each scenario with (comma-separated); default: the scenario's own.
+        #[arg(long, value_enum, value_delimiter = ',')]
+        valves: Vec<Valves>,
+        /// A parameter and its values, `KEY=V1,V2,...`; repeatable (every combination is run).
+        #[arg(long = "sweep", value_name = "KEY=V1,V2,...")]
+        sweeps: Vec<String>,
+        /// Overrides applied to every run, as for `run --set`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only the K-th of N deterministic slices of the combinations (1-based).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Join the outputs of sharded batches into one summary (the unsharded batch's).
+    #[command(
+        after_help = "Example:\n  airride merge --out out/all out/shard1 out/shard2 out/shard3"
+    )]
+    Merge {
+        /// Shard output directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Where to write the merged summary (and copies of the runs' CSVs).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Check vehicle and scenario files and print every problem found.
+    #[command(after_help = "Example:\n  airride check vehicles/sedan.toml scenarios/*.toml")]
+    Check {
+        /// Files to check.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
     },
 }
 
@@ -80,7 +133,19 @@ fn main() -> ExitCode {
             valves,
             csv,
             overrides,
-        } => run(scenario, valves, csv, overrides),
+            json,
+        } => run(scenario, valves, csv, overrides, json),
+        Command::Batch {
+            scenarios,
+            valves,
+            sweeps,
+            overrides,
+            jobs,
+            shard,
+            out,
+        } => batch(scenarios, valves, sweeps, overrides, jobs, shard, out),
+        Command::Merge { dirs, out } => merge(dirs, out),
+        Command::Check { files } => check(files),
     }
 }
 
@@ -100,6 +165,7 @@ fn run(
     valves: Option<Valves>,
     csv: Option<PathBuf>,
     overrides: Vec<String>,
+    json: bool,
 ) -> ExitCode {
     let overrides = match parse_overrides(&overrides) {
         Ok(o) => o,
@@ -131,6 +197,19 @@ fn run(
     let model = Arc::new(model);
     let started = Instant::now();
     match simulate(&model, csv_path.as_ref()) {
+        Ok((summary, indexes)) if json => {
+            let row = airride_cli::batch::single_row(&scenario, &model, &summary, &indexes);
+            match serde_json::to_string_pretty(&row) {
+                Ok(text) => {
+                    println!("{text}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
         Ok((summary, indexes)) => {
             print_summary(
                 &model,
@@ -274,5 +353,139 @@ fn print_summary(model: &RunModel, s: &RunSummary, wall_secs: f64, csv: Option<&
     );
     if let Some(p) = csv {
         println!("  wrote {}", p.display());
+    }
+}
+
+fn batch(
+    scenarios: Vec<PathBuf>,
+    valves: Vec<Valves>,
+    sweeps: Vec<String>,
+    overrides: Vec<String>,
+    jobs: Option<usize>,
+    shard: Option<String>,
+    out: PathBuf,
+) -> ExitCode {
+    use airride_cli::batch::{self, Shard, Sweep};
+    let parsed = (|| -> Result<_, String> {
+        let sweeps = sweeps
+            .iter()
+            .map(|s| Sweep::parse(s))
+            .collect::<Result<Vec<_>, _>>()?;
+        let shard = shard.as_deref().map(Shard::parse).transpose()?;
+        let overrides = parse_overrides(&overrides)?;
+        Ok((sweeps, shard, overrides))
+    })();
+    let (sweeps, shard, overrides) = match parsed {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let modes: Vec<ValveMode> = valves.into_iter().map(ValveMode::from).collect();
+    let combos = batch::shard(batch::combinations(&scenarios, &modes, &sweeps), shard);
+    let jobs = jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
+        .max(1);
+    let total = combos.len();
+    let started = Instant::now();
+    let show = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let progress = |done: usize| {
+        if show {
+            eprint!(
+                "\r  {done}/{total} runs ({:.1} s)",
+                started.elapsed().as_secs_f64()
+            );
+        }
+    };
+    let rows = batch::run_all(&combos, &overrides, jobs, &out, &progress);
+    if show {
+        eprintln!();
+    }
+    if let Err(e) = batch::write_summary(&out, &rows) {
+        eprintln!("error: {}: {e}", out.display());
+        return ExitCode::from(1);
+    }
+    let failed: Vec<_> = rows.iter().filter(|r| r.status != "ok").collect();
+    println!(
+        "{} runs on {jobs} threads in {:.1} s; summary in {}/summary.{{csv,json,md}}",
+        rows.len(),
+        started.elapsed().as_secs_f64(),
+        out.display()
+    );
+    for r in &failed {
+        eprintln!("error: run {} ({}): {}", r.index, r.id, r.error);
+    }
+    if failed.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+fn merge(dirs: Vec<PathBuf>, out: PathBuf) -> ExitCode {
+    let rows = match airride_cli::batch::merge(&dirs) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let copy_runs = || -> std::io::Result<()> {
+        std::fs::create_dir_all(out.join("runs"))?;
+        for dir in &dirs {
+            let runs = dir.join("runs");
+            if runs.is_dir() {
+                for entry in std::fs::read_dir(&runs)? {
+                    let entry = entry?;
+                    std::fs::copy(entry.path(), out.join("runs").join(entry.file_name()))?;
+                }
+            }
+        }
+        airride_cli::batch::write_summary(&out, &rows)
+    };
+    if let Err(e) = copy_runs() {
+        eprintln!("error: {}: {e}", out.display());
+        return ExitCode::from(1);
+    }
+    println!(
+        "merged {} runs from {} directories into {}",
+        rows.len(),
+        dirs.len(),
+        out.display()
+    );
+    if rows.iter().any(|r| r.status != "ok") {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn check(files: Vec<PathBuf>) -> ExitCode {
+    let mut bad = 0;
+    for file in &files {
+        let (kind, problems) = airride_cli::check::check_file(file);
+        if problems.is_empty() {
+            println!(
+                "ok     {} ({})",
+                file.display(),
+                if kind == Some(airride_cli::check::FileKind::Vehicle) {
+                    "vehicle"
+                } else {
+                    "scenario"
+                }
+            );
+        } else {
+            bad += 1;
+            for p in problems {
+                println!("error  {p}");
+            }
+        }
+    }
+    if bad == 0 {
+        ExitCode::SUCCESS
+    } else {
+        eprintln!("{bad} of {} files have problems", files.len());
+        ExitCode::from(2)
     }
 }
