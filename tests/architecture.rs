@@ -186,7 +186,14 @@ fn the_arithmetic_crates_need_nothing_but_error_derives() {
 fn the_simulator_knows_nothing_of_recorders_or_the_command_line() {
     let graph = normal_graph(&metadata());
     let deps = closure(&graph, "airride-sim");
-    for forbidden in ["airride-record", "airride-cli", "clap", "indicatif"] {
+    for forbidden in [
+        "airride-record",
+        "airride-report",
+        "airride-cli",
+        "clap",
+        "indicatif",
+        "plotters",
+    ] {
         assert!(
             !deps.contains(forbidden),
             "airride-sim depends on {forbidden}"

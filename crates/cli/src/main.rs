@@ -89,6 +89,42 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Run one scenario with every valve mode and compare the indexes (table and figures).
+    #[command(
+        after_help = "Examples:\n  airride compare scenarios/paper-chicane.toml --out out/chicane\n  \
+        airride compare scenarios/paper-braking.toml --out out/braking --set controller.t1_n=250\n  \
+        airride compare scenarios/step-steer.toml --out out/step --set duration_secs=4\n\n\
+        Runs soft, hard, basic, paper and multichamber; prints the table and writes OUT/compare.md,\n\
+        OUT/compare.csv (every index per mode and normalized by hard), OUT/compare-roll.{png,svg}\n\
+        (roll against time, every mode) and OUT/compare-indexes.{png,svg} (the indexes normalized\n\
+        by hard)."
+    )]
+    Compare {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// Overrides applied to every run, as for `run --set`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+    },
+    /// Regenerate the paper's figures from the simulator (PNG and SVG).
+    #[command(after_help = "Examples:\n  airride report --out out/report\n  \
+        airride report --out out/report --scenarios path/to/scenarios\n\n\
+        Writes OUT/elastic-maps (one corner's soft and hard maps, the shift after closing at +20 mm\n\
+        and the kick of opening there), OUT/braking (paper-braking: load transfer with T1/T2,\n\
+        stroke, pitch, A_z), OUT/chicane (paper-chicane: load transfer, stroke with the valve's\n\
+        closings and openings, roll against full hard) and OUT/indexes (J_roll, J_pitch, J_z of\n\
+        basic, paper and multichamber normalized by full hard), each as .png and .svg.")]
+    Report {
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// The directory holding paper-braking.toml and paper-chicane.toml.
+        #[arg(long, default_value = "scenarios")]
+        scenarios: PathBuf,
+    },
     /// Check vehicle and scenario files and print every problem found.
     #[command(after_help = "Example:\n  airride check vehicles/sedan.toml scenarios/*.toml")]
     Check {
@@ -146,6 +182,12 @@ fn main() -> ExitCode {
         } => batch(scenarios, valves, sweeps, overrides, jobs, shard, out),
         Command::Merge { dirs, out } => merge(dirs, out),
         Command::Check { files } => check(files),
+        Command::Compare {
+            scenario,
+            out,
+            overrides,
+        } => compare(scenario, out, overrides),
+        Command::Report { out, scenarios } => report(out, scenarios),
     }
 }
 
@@ -458,6 +500,61 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf) -> ExitCode {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
+    }
+}
+
+fn compare(scenario: PathBuf, out: PathBuf, overrides: Vec<String>) -> ExitCode {
+    let overrides = match parse_overrides(&overrides) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    // A file that does not load is bad input (2); a run that fails is 1.
+    if let Err(e) = RunModel::load(&scenario, &overrides) {
+        eprintln!("error: {e}");
+        eprintln!("hint: `airride compare --help` shows the options");
+        return ExitCode::from(2);
+    }
+    match airride_report::compare(&scenario, &overrides, &out) {
+        Ok(done) => {
+            print!("{}", done.comparison.markdown());
+            println!();
+            for f in &done.files {
+                println!("wrote {}", f.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn report(out: PathBuf, scenarios: PathBuf) -> ExitCode {
+    for name in ["paper-braking.toml", "paper-chicane.toml"] {
+        let path = scenarios.join(name);
+        if let Err(e) = RunModel::load(&path, &[]) {
+            eprintln!("error: {e}");
+            eprintln!(
+                "hint: run from the repository root or pass --scenarios DIR (the directory holding {name})"
+            );
+            return ExitCode::from(2);
+        }
+    }
+    match airride_report::report(&scenarios, &out) {
+        Ok(files) => {
+            for f in &files {
+                println!("wrote {}", f.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
     }
 }
 

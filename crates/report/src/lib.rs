@@ -1,0 +1,154 @@
+//! Figures and comparison tables of airride runs.
+//!
+//! Two entry points, both behind commands of the `airride` binary:
+//!
+//! - [`compare`] runs one scenario with every valve mode (soft, hard, basic, paper,
+//!   multichamber), computes the paper's indexes of each run and their ratios to the
+//!   passive-hard car's, and writes `compare.md`, `compare.csv` and two figures: the roll of
+//!   every mode against time and a bar chart of the normalized indexes.
+//! - [`report`] regenerates the paper's figures from the simulator: the elastic maps of one
+//!   corner, the braking (kick-force) experiment, the chicane (maneuver-inversion) experiment
+//!   and the bar chart of the normalized indexes.
+//!
+//! Every figure is written twice, as SVG and as PNG. Text in the PNGs is drawn with the
+//! DejaVu Sans font bundled in the crate (`assets/`), so rendering needs nothing installed on
+//! the machine. Like every library crate of airride, this one never prints: it returns the
+//! tables and the paths it wrote.
+//!
+//! ```no_run
+//! use std::path::Path;
+//! let cmp = airride_report::compare(
+//!     Path::new("scenarios/paper-chicane.toml"),
+//!     &[],
+//!     Path::new("out/compare"),
+//! )?;
+//! println!("{}", cmp.comparison.markdown());
+//! let figures = airride_report::report(Path::new("scenarios"), Path::new("out/report"))?;
+//! # Ok::<(), airride_report::ReportError>(())
+//! ```
+
+mod compare;
+mod paper;
+mod plot;
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use airride_sim::indexes::{self, RunIndexes};
+use airride_sim::{RunModel, SimError, Simulation, StepRecord, ValveMode};
+
+pub use compare::{CompareOutput, CompareRow, Comparison, compare};
+pub use paper::{FIGURE_SIZES, report};
+
+/// What can go wrong producing a report.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A scenario did not load or a run failed.
+    #[error("{0}")]
+    Sim(#[from] SimError),
+    /// A file or directory could not be written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// The cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A figure could not be drawn or written.
+    #[error("{path}: cannot draw the figure: {message}")]
+    Plot {
+        /// The figure file.
+        path: PathBuf,
+        /// The cause.
+        message: String,
+    },
+    /// The air-spring parameters were rejected.
+    #[error("air spring: {0}")]
+    Spring(String),
+}
+
+/// One simulated run, every step kept.
+#[derive(Debug)]
+pub(crate) struct Run {
+    pub mode: ValveMode,
+    pub model: Arc<RunModel>,
+    pub records: Vec<StepRecord>,
+    pub indexes: RunIndexes,
+}
+
+/// Runs `scenario` (with `overrides`) once per mode in `modes`, in parallel; results in the
+/// order of `modes`.
+pub(crate) fn run_modes(
+    scenario: &Path,
+    overrides: &[(String, String)],
+    modes: &[ValveMode],
+) -> Result<Vec<Run>, ReportError> {
+    let base = RunModel::load(scenario, overrides)?;
+    let models = modes
+        .iter()
+        .map(|&m| base.with_valves(m).map(|model| (m, Arc::new(model))))
+        .collect::<Result<Vec<_>, _>>()?;
+    run_models(models)
+}
+
+/// Runs every (mode, model) pair on its own thread.
+pub(crate) fn run_models(models: Vec<(ValveMode, Arc<RunModel>)>) -> Result<Vec<Run>, ReportError> {
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = models
+            .into_iter()
+            .map(|(mode, model)| scope.spawn(move || simulate(mode, model)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| match h.join() {
+                Ok(result) => result,
+                Err(panic) => std::panic::resume_unwind(panic),
+            })
+            .collect()
+    })
+}
+
+fn simulate(mode: ValveMode, model: Arc<RunModel>) -> Result<Run, ReportError> {
+    let mut sim = Simulation::new(Arc::clone(&model))?;
+    let (_, total) = sim.progress();
+    let mut records = Vec::with_capacity(usize::try_from(total).unwrap_or(0));
+    while !sim.is_finished() {
+        records.push(*sim.step()?);
+    }
+    let indexes = indexes::compute(&records, model.step_secs);
+    Ok(Run {
+        mode,
+        model,
+        records,
+        indexes,
+    })
+}
+
+/// Creates `dir` (and its parents).
+pub(crate) fn create_dir(dir: &Path) -> Result<(), ReportError> {
+    std::fs::create_dir_all(dir).map_err(|source| ReportError::Io {
+        path: dir.to_owned(),
+        source,
+    })
+}
+
+/// Writes `text` to `path`.
+pub(crate) fn write_text(path: &Path, text: &str) -> Result<(), ReportError> {
+    std::fs::write(path, text).map_err(|source| ReportError::Io {
+        path: path.to_owned(),
+        source,
+    })
+}
+
+/// The plot colour of a valve mode.
+pub(crate) fn mode_color(mode: ValveMode) -> plotters::style::RGBColor {
+    use plot::colors;
+    match mode {
+        ValveMode::Soft => colors::SOFT,
+        ValveMode::Hard => colors::HARD,
+        ValveMode::Basic => colors::BASIC,
+        ValveMode::Paper => colors::PAPER,
+        ValveMode::Multichamber => colors::MULTICHAMBER,
+    }
+}
