@@ -303,9 +303,19 @@ fn simulate(
     let mut step = 0_u64;
     let (_, total) = sim.progress();
     let mut records: Vec<StepRecord> = Vec::with_capacity(total as usize);
+    // Long runs (over 10 s of simulated time) show a progress bar on a terminal.
+    let bar = progress_bar(
+        total,
+        model.duration_secs > 10.0,
+        "{bar:40} {percent:>3}% simulated {msg} ({eta} left)",
+    );
     while !sim.is_finished() {
         let record = sim.step().map_err(RunError::Sim)?;
         step += 1;
+        if step.is_multiple_of(200) {
+            bar.set_position(step);
+            bar.set_message(format!("{:.1} s", record.time_s));
+        }
         summary.add(record);
         records.push(*record);
         if let Some(w) = writer.as_mut()
@@ -314,6 +324,7 @@ fn simulate(
             w.write(record).map_err(RunError::Record)?;
         }
     }
+    bar.finish_and_clear();
     if let Some(w) = writer {
         w.finish().map_err(RunError::Record)?;
     }
@@ -431,19 +442,14 @@ fn batch(
         .max(1);
     let total = combos.len();
     let started = Instant::now();
-    let show = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let progress = |done: usize| {
-        if show {
-            eprint!(
-                "\r  {done}/{total} runs ({:.1} s)",
-                started.elapsed().as_secs_f64()
-            );
-        }
-    };
+    let bar = progress_bar(
+        total as u64,
+        true,
+        "{bar:40} {pos}/{len} runs ({elapsed}, {eta} left)",
+    );
+    let progress = |done: usize| bar.set_position(done as u64);
     let rows = batch::run_all(&combos, &overrides, jobs, &out, &progress);
-    if show {
-        eprintln!();
-    }
+    bar.finish_and_clear();
     if let Err(e) = batch::write_summary(&out, &rows) {
         eprintln!("error: {}: {e}", out.display());
         return ExitCode::from(1);
@@ -585,4 +591,16 @@ fn check(files: Vec<PathBuf>) -> ExitCode {
         eprintln!("{bad} of {} files have problems", files.len());
         ExitCode::from(2)
     }
+}
+
+/// A progress bar on stderr if it is a terminal and `wanted`; hidden otherwise (pipes, CI, tests).
+fn progress_bar(len: u64, wanted: bool, template: &str) -> indicatif::ProgressBar {
+    if !(wanted && std::io::IsTerminal::is_terminal(&std::io::stderr())) {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(template) {
+        bar.set_style(style);
+    }
+    bar
 }
