@@ -1,19 +1,11 @@
 //! `airride batch`, `merge` and `check` as a user runs them.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn airride(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_airride"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .expect("runs")
-}
+use common::{airride, repo};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
