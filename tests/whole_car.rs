@@ -480,3 +480,32 @@ fn half_one_and_two_millisecond_steps_agree() {
         }
     }
 }
+
+#[test]
+fn double_lane_change_at_80_kmh_keeps_the_iso_3888_gates() {
+    let model = load(&bundled("double-lane-change"), &[]);
+    let gates = model.gates.clone();
+    assert_eq!(gates.len(), 3);
+    let records = run(model).expect("runs");
+    // The body is 1.85 m wide: its sides must stay inside each gate's lane (yaw is small).
+    let half_width = 0.5 * 1.85;
+    for gate in &gates {
+        let mut margin = f64::INFINITY;
+        for r in records
+            .iter()
+            .filter(|r| (gate.entry_x_m..=gate.exit_x_m).contains(&r.position_m[0]))
+        {
+            let y = r.position_m[1];
+            margin = margin
+                .min((gate.left_y_m - (y + half_width)).min((y - half_width) - gate.right_y_m));
+        }
+        eprintln!("gate {:?}: margin {margin:.3} m", gate.section);
+        // Measured: +0.10, +0.13, +0.24 m with the preview driver.
+        assert!(
+            margin > 0.05,
+            "gate {:?}: the body leaves the lane by {:.3} m",
+            gate.section,
+            -margin
+        );
+    }
+}

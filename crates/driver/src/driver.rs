@@ -1,8 +1,8 @@
 //! The driver the simulator calls every step: a lateral and a longitudinal control.
 
 use crate::error::{DriverError, require, require_finite};
+use crate::follower::{FollowerState, PathFollower};
 use crate::path::Path;
-use crate::pursuit::{PurePursuit, PursuitInputs, PursuitState};
 use crate::speed::{Pedals, SpeedController, SpeedControllerState};
 use crate::table::{TableCursor, TimeTable};
 
@@ -11,22 +11,23 @@ use crate::table::{TableCursor, TimeTable};
 pub enum LateralControl {
     /// The steering-wheel angle (rad, positive left) over time.
     OpenLoop(TimeTable),
-    /// Pure pursuit of `path`.
+    /// Follow `path` with `follower` (a [`PathFollower`]: the preview driver or pure
+    /// pursuit).
     FollowPath {
         /// The path to follow.
         path: Path,
         /// The follower.
-        follower: PurePursuit,
+        follower: PathFollower,
     },
-    /// Pure pursuit of `path` until `hold_from_s`, then the steering wheel held where it
-    /// was (the fixed-steering phase of ISO 7975 braking in a turn). From `hold_from_s`
-    /// the follower is no longer updated, so its report freezes too (a hold from before the
-    /// first update holds the wheel centred).
+    /// Follow `path` until `hold_from_s`, then the steering wheel held where it was (the
+    /// fixed-steering phase of ISO 7975 braking in a turn). From `hold_from_s` the follower
+    /// is no longer updated, so its report freezes too (a hold from before the first update
+    /// holds the wheel centred).
     FollowPathThenHold {
         /// The path to follow.
         path: Path,
         /// The follower.
-        follower: PurePursuit,
+        follower: PathFollower,
         /// Time from which the steering wheel is held, s.
         hold_from_s: f64,
     },
@@ -68,7 +69,12 @@ pub struct VehicleObservation {
     pub yaw_rad: f64,
     /// Speed along the vehicle's x axis, m/s.
     pub forward_speed_mps: f64,
-    /// Yaw rate, rad/s (positive turning left). Not used by the current controls.
+    /// Speed of the centre of the rear axle along the vehicle's y axis, m/s (positive to
+    /// the left; 0 for a car whose rear wheels do not slip sideways, like a kinematic
+    /// bicycle). The preview driver predicts along the direction of travel it gives; pure
+    /// pursuit does not use it.
+    pub lateral_speed_mps: f64,
+    /// Yaw rate, rad/s (positive turning left). Used by the preview driver.
     pub yaw_rate_radps: f64,
 }
 
@@ -88,7 +94,7 @@ pub struct DriverInputs {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DriverState {
     steering_cursor: TableCursor,
-    pursuit: PursuitState,
+    follower: FollowerState,
     throttle_cursor: TableCursor,
     brake_cursor: TableCursor,
     speed: SpeedControllerState,
@@ -99,8 +105,8 @@ impl DriverState {
     /// The follower's state (steering filter and last geometry); initial when the driver
     /// does not follow a path.
     #[must_use]
-    pub fn pursuit(&self) -> &PursuitState {
-        &self.pursuit
+    pub fn follower(&self) -> &FollowerState {
+        &self.follower
     }
 
     /// The speed controller's state; initial when the driver does not hold a speed.
@@ -171,10 +177,10 @@ impl Driver {
     /// The state before the first step.
     #[must_use]
     pub fn initial_state(&self) -> DriverState {
-        let pursuit = match &self.lateral {
+        let follower = match &self.lateral {
             LateralControl::FollowPath { follower, .. }
             | LateralControl::FollowPathThenHold { follower, .. } => follower.initial_state(),
-            LateralControl::OpenLoop(_) => PursuitState::default(),
+            LateralControl::OpenLoop(_) => FollowerState::default(),
         };
         let speed = match &self.longitudinal {
             LongitudinalControl::HoldSpeed { speed, .. } => speed.initial_state(),
@@ -182,7 +188,7 @@ impl Driver {
         };
         DriverState {
             steering_cursor: TableCursor::default(),
-            pursuit,
+            follower,
             throttle_cursor: TableCursor::default(),
             brake_cursor: TableCursor::default(),
             speed,
@@ -201,15 +207,10 @@ impl Driver {
         dt_secs: f64,
     ) -> DriverInputs {
         let t = obs.time_s;
-        let pursuit_inputs = PursuitInputs {
-            rear_axle_xy_m: obs.rear_axle_position_xy_m,
-            yaw_rad: obs.yaw_rad,
-            forward_speed_mps: obs.forward_speed_mps,
-        };
         let steering_wheel_rad = match &self.lateral {
             LateralControl::OpenLoop(table) => table.value_at_with(t, &mut state.steering_cursor),
             LateralControl::FollowPath { path, follower } => {
-                follower.update(path, &mut state.pursuit, &pursuit_inputs, dt_secs)
+                follower.update(path, &mut state.follower, obs, dt_secs)
             }
             LateralControl::FollowPathThenHold {
                 path,
@@ -217,9 +218,9 @@ impl Driver {
                 hold_from_s,
             } => {
                 if t < *hold_from_s {
-                    follower.update(path, &mut state.pursuit, &pursuit_inputs, dt_secs)
+                    follower.update(path, &mut state.follower, obs, dt_secs)
                 } else {
-                    state.pursuit.steering_wheel_rad()
+                    state.follower.steering_wheel_rad()
                 }
             }
         };
@@ -273,7 +274,8 @@ fn check_pedal_table(name: &str, table: &TimeTable) -> Result<(), DriverError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::pursuit::PurePursuitParams;
+    use crate::preview::{PreviewDriver, PreviewDriverParams};
+    use crate::pursuit::{PurePursuit, PurePursuitParams};
     use crate::speed::SpeedControllerParams;
     use crate::table::Interpolation;
 
@@ -283,6 +285,7 @@ mod tests {
             rear_axle_position_xy_m: [0.0, 0.0],
             yaw_rad: 0.0,
             forward_speed_mps: 20.0,
+            lateral_speed_mps: 0.0,
             yaw_rate_radps: 0.0,
         }
     }
@@ -334,7 +337,9 @@ mod tests {
             SpeedControllerParams::default(),
         )
         .unwrap();
-        let follower = PurePursuit::new(PurePursuitParams::new(3.0, 16.0)).unwrap();
+        let follower = PurePursuit::new(PurePursuitParams::new(3.0, 16.0))
+            .unwrap()
+            .into();
         let path = Path::circle([0.0, 50.0], 50.0, crate::path::Turn::Left).unwrap();
         let brake = TimeTable::new(
             vec![1.0, 1.2, 2.0, 2.2],
@@ -381,5 +386,49 @@ mod tests {
         }
         assert_eq!(out.brake, 0.0);
         assert!(out.throttle > 0.03, "{out:?}");
+    }
+
+    #[test]
+    fn follows_with_either_follower_and_reports_its_state() {
+        let path = Path::line([0.0, 1.0], 0.0).unwrap();
+        let pedals = || LongitudinalControl::OpenLoop {
+            throttle: TimeTable::constant(0.0).unwrap(),
+            brake: TimeTable::constant(0.0).unwrap(),
+        };
+        let preview = Driver::new(
+            LateralControl::FollowPath {
+                path: path.clone(),
+                follower: PreviewDriver::new(PreviewDriverParams::new(3.0, 16.0))
+                    .unwrap()
+                    .into(),
+            },
+            pedals(),
+        )
+        .unwrap();
+        let pursuit = Driver::new(
+            LateralControl::FollowPath {
+                path,
+                follower: PurePursuit::new(PurePursuitParams::new(3.0, 16.0))
+                    .unwrap()
+                    .into(),
+            },
+            pedals(),
+        )
+        .unwrap();
+        for driver in [&preview, &pursuit] {
+            let mut s = driver.initial_state();
+            assert_eq!(s.follower().lateral_offset_m(), None);
+            // The lane is 1 m to the left: both steer left.
+            let out = driver.update(&mut s, &obs(0.0), 0.001);
+            assert!(out.steering_wheel_rad > 0.0, "{out:?}");
+            assert_eq!(s.follower().steering_wheel_rad(), out.steering_wheel_rad);
+            assert_eq!(s.follower().lateral_offset_m(), Some(-1.0));
+        }
+        let mut s = preview.initial_state();
+        preview.update(&mut s, &obs(0.0), 0.001);
+        assert!(s.follower().preview().is_some() && s.follower().pursuit().is_none());
+        let mut s = pursuit.initial_state();
+        pursuit.update(&mut s, &obs(0.0), 0.001);
+        assert!(s.follower().pursuit().is_some() && s.follower().preview().is_none());
     }
 }

@@ -2,9 +2,9 @@
 //! paths. Pure logic.
 //!
 //! The simulator calls a [`Driver`] every step with what a driver (or a driving robot) sees
-//! of the car — the rear-axle position and the yaw in the road plane, the forward speed, the
-//! yaw rate, the time ([`VehicleObservation`]) — and gets back the steering-wheel angle, the
-//! throttle and the brake ([`DriverInputs`]).
+//! of the car — the rear-axle position and the yaw in the road plane, the forward speed and
+//! the sideways speed of the rear axle, the yaw rate, the time ([`VehicleObservation`]) —
+//! and gets back the steering-wheel angle, the throttle and the brake ([`DriverInputs`]).
 //!
 //! Plain structs and functions: no I/O, no printing, no global state, no randomness, no
 //! hash maps; the same observations give bit-identical inputs. Descriptions are validated
@@ -30,11 +30,18 @@
 //!   [`sine_with_dwell`], [`chicane`] and [`ramp`].
 //! * [`SpeedController`]: PI on the speed error with feed-forward, a throttle/brake dead band
 //!   with hysteresis, anti-windup and a pedal rate limit; its target is a [`TimeTable`].
-//! * [`Path`]: a line, a circle or a polyline, with arc length and a cursor-hinted
-//!   closest-point query; [`iso3888_1_double_lane_change`] builds the ISO 3888-1 gates and a
+//! * [`Path`]: a line, a circle or a polyline, with arc length, a cursor-hinted
+//!   closest-point query and the mean curvature between two arc lengths;
+//!   [`iso3888_1_double_lane_change`] builds the ISO 3888-1 gates and a
 //!   centre path through them.
-//! * [`PurePursuit`]: a speed-dependent look-ahead pure-pursuit follower referred to the
-//!   rear axle, with steering ratio, clamp, lag and rate limit.
+//! * Path followers ([`PathFollower`]), both referred to the rear axle, with steering ratio,
+//!   clamp, lag and rate limit:
+//!   * [`PreviewDriver`], the one for a dynamic car: it predicts where the rear axle will be
+//!     a preview time ahead from its direction of travel and yaw rate, steers by the path
+//!     curvature ahead (with a lead for the car's response) plus a gain on the predicted
+//!     error and the course error;
+//!   * [`PurePursuit`]: geometric pursuit of a goal point a look-ahead ahead on the path,
+//!     exact for a kinematic car, poorly damped on one with tire and yaw dynamics.
 //! * [`Driver`]: a [`LateralControl`] (open-loop steering, path following, or path following
 //!   then a held wheel) and a [`LongitudinalControl`] (open-loop pedals, or speed hold with
 //!   an optional brake table that takes over wherever it is above zero — braking in a turn).
@@ -43,7 +50,7 @@
 //!
 //! ```
 //! use airride_driver::{
-//!     Driver, LateralControl, LongitudinalControl, Path, PurePursuit, PurePursuitParams,
+//!     Driver, LateralControl, LongitudinalControl, Path, PreviewDriver, PreviewDriverParams,
 //!     SpeedController, SpeedControllerParams, TimeTable, Turn, VehicleObservation, ramp,
 //! };
 //!
@@ -52,7 +59,7 @@
 //! let driver = Driver::new(
 //!     LateralControl::FollowPath {
 //!         path: Path::circle([0.0, 100.0], 100.0, Turn::Left)?,
-//!         follower: PurePursuit::new(PurePursuitParams::new(2.9, 16.0))?,
+//!         follower: PreviewDriver::new(PreviewDriverParams::new(2.9, 16.0))?.into(),
 //!     },
 //!     LongitudinalControl::HoldSpeed {
 //!         speed: SpeedController::new(TimeTable::constant(20.0)?, SpeedControllerParams::default())?,
@@ -65,6 +72,7 @@
 //!     rear_axle_position_xy_m: [0.0, 0.0],
 //!     yaw_rad: 0.0,
 //!     forward_speed_mps: 20.0,
+//!     lateral_speed_mps: 0.0,
 //!     yaw_rate_radps: 0.2,
 //! };
 //! let inputs = driver.update(&mut state, &obs, 0.001);
@@ -74,8 +82,10 @@
 
 mod driver;
 mod error;
+mod follower;
 mod iso3888;
 mod path;
+mod preview;
 mod pursuit;
 mod signals;
 mod speed;
@@ -85,11 +95,16 @@ pub use driver::{
     Driver, DriverInputs, DriverState, LateralControl, LongitudinalControl, VehicleObservation,
 };
 pub use error::DriverError;
+pub use follower::{FollowerState, PathFollower};
 pub use iso3888::{
     DoubleLaneChange, DoubleLaneChangeParams, Gate, ISO3888_1_LATERAL_OFFSET_M,
     TRANSITION_SAMPLE_SPACING_M, iso3888_1_double_lane_change,
 };
 pub use path::{CirclePath, LinePath, Path, PathCursor, PathProjection, Polyline, Turn};
+pub use preview::{
+    FEEDFORWARD_WINDOW_MIN_M, PreviewDriver, PreviewDriverParams, PreviewInputs, PreviewReport,
+    PreviewState,
+};
 pub use pursuit::{PurePursuit, PurePursuitParams, PursuitInputs, PursuitReport, PursuitState};
 pub use signals::{SINE_SAMPLES_PER_CYCLE, chicane, ramp, sine_with_dwell, step_steer};
 pub use speed::{PedalMode, Pedals, SpeedController, SpeedControllerParams, SpeedControllerState};

@@ -454,6 +454,96 @@ impl Path {
     }
 }
 
+impl Path {
+    /// Mean curvature between arc lengths `from_m` and `to_m` (1/m, positive turning left):
+    /// the change of heading over the distance, `(ψ(to) − ψ(from)) / (to − from)`.
+    ///
+    /// Exact on a line (0) and a circle (`±1/R`, `+` for [`Turn::Left`]). A polyline's
+    /// heading jumps at every vertex, so here each vertex's turn is spread evenly over a
+    /// zone around it, half the shorter of its two segments long on each side: the mean
+    /// curvature is then continuous in both ends, on a finely sampled curve it is the
+    /// curve's own to within the sampling, and a long straight stays straight up to the
+    /// zone of its end. The heading change is wrapped into `(−π, π]`, so the window must
+    /// turn by less than half a turn. Windows shorter than 1 µm give the curvature at
+    /// `from_m` (on a polyline: the turn of the zone it is in over the zone's length, 0 on
+    /// the straight part of a segment).
+    #[must_use]
+    pub fn mean_curvature(&self, from_m: f64, to_m: f64) -> f64 {
+        match self {
+            Self::Line(_) => 0.0,
+            Self::Circle(c) => match c.turn {
+                Turn::Left => 1.0 / c.radius_m,
+                Turn::Right => -1.0 / c.radius_m,
+            },
+            Self::Polyline(p) => {
+                let length = to_m - from_m;
+                if length.abs() < 1e-6 {
+                    p.smooth_heading_slope(from_m)
+                } else {
+                    wrap_angle(p.smooth_heading(to_m) - p.smooth_heading(from_m)) / length
+                }
+            }
+        }
+    }
+}
+
+impl Polyline {
+    fn heading_of(&self, i: usize) -> f64 {
+        let d = self.dirs[i];
+        d[1].atan2(d[0])
+    }
+
+    /// Half-width of the zone over which the heading turns at vertex `j` (between segments
+    /// `j − 1` and `j`): half the shorter of the two.
+    fn turn_zone(&self, j: usize) -> f64 {
+        let before = self.arc_m[j] - self.arc_m[j - 1];
+        let after = self.arc_m[j + 1] - self.arc_m[j];
+        0.5 * before.min(after)
+    }
+
+    /// The vertex whose turn zone holds `s`, with the fraction of the way through the zone;
+    /// `None` on the straight part of a segment (and beyond the ends).
+    fn turn_at(&self, s: f64) -> Option<(usize, f64)> {
+        let i = self.segment_at(s);
+        if i > 0 {
+            let zone = self.turn_zone(i);
+            let into = s - self.arc_m[i];
+            if (0.0..zone).contains(&into) {
+                return Some((i, 0.5 + 0.5 * into / zone));
+            }
+        }
+        if i + 1 < self.segments() {
+            let zone = self.turn_zone(i + 1);
+            let before = self.arc_m[i + 1] - s;
+            if before < zone && before >= 0.0 {
+                return Some((i + 1, 0.5 - 0.5 * before / zone));
+            }
+        }
+        None
+    }
+
+    /// Heading with each vertex's turn spread evenly over its zone, rad (not wrapped).
+    fn smooth_heading(&self, s: f64) -> f64 {
+        match self.turn_at(s) {
+            Some((j, t)) => {
+                let before = self.heading_of(j - 1);
+                before + t * wrap_angle(self.heading_of(j) - before)
+            }
+            None => self.heading_of(self.segment_at(s)),
+        }
+    }
+
+    /// Slope of [`Polyline::smooth_heading`] at `s`, 1/m.
+    fn smooth_heading_slope(&self, s: f64) -> f64 {
+        match self.turn_at(s) {
+            Some((j, _)) => {
+                wrap_angle(self.heading_of(j) - self.heading_of(j - 1)) / (2.0 * self.turn_zone(j))
+            }
+            None => 0.0,
+        }
+    }
+}
+
 /// `angle` wrapped into `(−π, π]`.
 #[must_use]
 pub(crate) fn wrap_angle(angle: f64) -> f64 {
@@ -593,6 +683,71 @@ mod tests {
             assert!(close(hinted.lateral_offset_m, 0.7, 0.01), "s = {s}");
             s += 0.1;
         }
+    }
+
+    #[test]
+    fn mean_curvature_of_each_kind() {
+        assert_eq!(
+            Path::line([0.0, 0.0], 0.3)
+                .unwrap()
+                .mean_curvature(0.0, 5.0),
+            0.0
+        );
+        let left = Path::circle([0.0, 40.0], 40.0, Turn::Left).unwrap();
+        assert!(close(left.mean_curvature(3.0, 9.0), 0.025, 1e-15));
+        let right = Path::circle([0.0, -40.0], 40.0, Turn::Right).unwrap();
+        assert!(close(right.mean_curvature(3.0, 3.0), -0.025, 1e-15));
+        // A left circle of radius 30 in 1° segments (0.524 m): the mean curvature over any
+        // window inside it is 1/30 to the sampling (the chord's turn over its length);
+        // before the first turn zone (the first segment's middle) and after the last one
+        // the heading is constant.
+        let r = 30.0;
+        let pts: Vec<[f64; 2]> = (0..=90)
+            .map(|k| {
+                let a = f64::from(k).to_radians() - FRAC_PI_2;
+                [r * a.cos(), r + r * a.sin()]
+            })
+            .collect();
+        let path = Path::polyline(pts).unwrap();
+        let chord = 2.0 * r * (0.5_f64.to_radians()).sin();
+        let want = 1.0_f64.to_radians() / chord;
+        for (from, to) in [(1.0, 2.0), (5.3, 5.9), (10.0, 30.0), (20.0, 20.0)] {
+            let k = path.mean_curvature(from, to);
+            assert!(close(k, want, 1e-9), "{from}..{to}: {k}");
+        }
+        assert_eq!(path.mean_curvature(-10.0, 0.2), 0.0);
+        let end = path.length_m();
+        assert_eq!(path.mean_curvature(end - 0.2, end + 10.0), 0.0);
+        // Half in: half the heading change of the full window.
+        let k = path.mean_curvature(-1.0, 0.5 * chord + 1.0);
+        assert!(close(k, want / (2.0 + 0.5 * chord), 1e-9), "{k}");
+        // The same window driven backwards has the same mean curvature.
+        assert!(close(path.mean_curvature(12.0, 8.0), want, 1e-9));
+        // A long straight, a 90° corner and a short leg: the corner turns over ±1 m (half
+        // the short leg), the straight stays straight up to there.
+        let corner = Path::polyline(vec![[0.0, 0.0], [50.0, 0.0], [50.0, 2.0]]).unwrap();
+        assert_eq!(corner.mean_curvature(0.0, 48.9), 0.0);
+        assert!(close(
+            corner.mean_curvature(49.0, 51.0),
+            FRAC_PI_2 / 2.0,
+            1e-12
+        ));
+        assert!(close(
+            corner.mean_curvature(40.0, 51.0),
+            FRAC_PI_2 / 11.0,
+            1e-12
+        ));
+        assert!(close(
+            corner.mean_curvature(50.5, 50.5),
+            FRAC_PI_2 / 2.0,
+            1e-12
+        ));
+        assert!(close(
+            corner.mean_curvature(49.5, 50.0),
+            FRAC_PI_2 / 2.0,
+            1e-12
+        ));
+        assert_eq!(corner.mean_curvature(48.0, 48.0), 0.0);
     }
 
     #[test]

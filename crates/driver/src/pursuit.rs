@@ -1,6 +1,7 @@
 //! Pure-pursuit path following, referred to the rear axle.
 
 use crate::error::{DriverError, require, require_non_negative, require_positive};
+use crate::follower::steer_towards;
 use crate::path::{Path, PathCursor, wrap_angle};
 
 /// Parameters of a [`PurePursuit`] follower (see there for the law).
@@ -150,6 +151,11 @@ impl PursuitState {
 /// `ÿ + (2v/l_d) ẏ + (2v²/l_d²) y = 0`: ωn = √2 v/l_d, ζ = 1/√2, a decay over about
 /// `l_d / v` seconds whatever the speed, since `l_d` grows with `v`.
 ///
+/// The analysis assumes the car drives the curvature the wheel asks for at once. A car with
+/// tire and yaw dynamics does not: its lag eats the damping, so a short look-ahead rings
+/// and a long one cuts corners. [`PreviewDriver`](crate::PreviewDriver) is the follower for
+/// such a car.
+///
 /// Forward driving only: the law uses `|v|` for the look-ahead and steers for forward
 /// travel.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -218,15 +224,14 @@ impl PurePursuit {
             state.steering_wheel_rad = command;
             state.primed = true;
         } else if dt_secs > 0.0 {
-            let mut change = command - state.steering_wheel_rad;
-            if p.lag_time_constant_s > 0.0 {
-                change *= -(-dt_secs / p.lag_time_constant_s).exp_m1();
-            }
-            if let Some(rate) = p.max_steering_wheel_rate_radps {
-                change = change.clamp(-rate * dt_secs, rate * dt_secs);
-            }
-            state.steering_wheel_rad = (state.steering_wheel_rad + change)
-                .clamp(-p.max_steering_wheel_rad, p.max_steering_wheel_rad);
+            state.steering_wheel_rad = steer_towards(
+                state.steering_wheel_rad,
+                command,
+                dt_secs,
+                p.lag_time_constant_s,
+                p.max_steering_wheel_rate_radps,
+                p.max_steering_wheel_rad,
+            );
         }
         state.report = Some(PursuitReport {
             lateral_offset_m: projection.lateral_offset_m,

@@ -7,8 +7,8 @@ use airride_control::{
     BasicParams, ControlError, ControllerKind, EcuGeometry, MultichamberParams, ValveController,
 };
 use airride_driver::{
-    Driver, DriverError, Interpolation, LateralControl, LongitudinalControl, PurePursuit,
-    PurePursuitParams, SpeedController, SpeedControllerParams, TimeTable, Turn,
+    Driver, DriverError, Interpolation, LateralControl, LongitudinalControl, PreviewDriver,
+    PreviewDriverParams, SpeedController, SpeedControllerParams, TimeTable, Turn,
 };
 use airride_road::{
     FlatRoadDesc, Iso8608Class, Iso8608RoadDesc, LongitudinalProfile, Obstacle, ObstacleRoadDesc,
@@ -563,18 +563,20 @@ fn build_driver(
                 }
             }
             .map_err(err("driver.steering.path"))?;
-            let mut params = PurePursuitParams::new(vehicle.wheelbase_m, vehicle.steering.ratio);
+            let mut params = PreviewDriverParams::new(vehicle.wheelbase_m, vehicle.steering.ratio);
             params.max_steering_wheel_rad = vehicle.steering.max_steering_wheel_rad;
             if let Some(v) = lookahead_min_m {
-                params.lookahead_min_m = *v;
+                params.preview_min_m = *v;
             }
             if let Some(v) = lookahead_time_secs {
-                params.lookahead_time_s = *v;
+                params.preview_time_s = *v;
             }
             if let Some(v) = steering_lag_secs {
                 params.lag_time_constant_s = *v;
             }
-            let follower = PurePursuit::new(params).map_err(err("driver.steering"))?;
+            let follower = PreviewDriver::new(params)
+                .map_err(err("driver.steering"))?
+                .into();
             driver_path = Some(route.clone());
             LateralControl::FollowPath {
                 path: route,

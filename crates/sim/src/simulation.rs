@@ -296,14 +296,20 @@ impl Simulation {
 
     fn observation(&self) -> VehicleObservation {
         let vehicle = &self.run.vehicle;
-        let rear_axle = self.kin.cog + self.kin.chassis_rotation * vehicle.rear_axle_in_chassis();
+        let arm = self.kin.chassis_rotation * vehicle.rear_axle_in_chassis();
+        let rear_axle = self.kin.cog + arm;
         let (_, _, yaw) = self.kin.roll_pitch_yaw();
         let heading = DVec3::new(yaw.cos(), yaw.sin(), 0.0);
+        let left = DVec3::new(-yaw.sin(), yaw.cos(), 0.0);
+        // The rear axle's own velocity: the CoG's plus the rotation about it.
+        let rear_axle_velocity =
+            self.kin.cog_velocity + self.kin.chassis_angular_velocity.cross(arm);
         VehicleObservation {
             time_s: self.time_s,
             rear_axle_position_xy_m: [rear_axle.x, rear_axle.y],
             yaw_rad: yaw,
             forward_speed_mps: self.kin.cog_velocity.dot(heading),
+            lateral_speed_mps: rear_axle_velocity.dot(left),
             yaw_rate_radps: self.kin.chassis_angular_velocity.z,
         }
     }
