@@ -320,13 +320,14 @@ pub enum SteeringInputSpec {
         /// Number of held phases.
         phases: u32,
     },
-    /// Follow a path with a pure-pursuit driver.
+    /// Follow a path with the preview-predictive driver (it predicts the car's course from the
+    /// yaw rate and sideslip over the preview distance).
     Path {
         /// The path.
         path: PathSpec,
-        /// Shortest look-ahead [m]; default the driver crate's.
+        /// Shortest preview distance [m]; default the driver crate's.
         lookahead_min_m: Option<f64>,
-        /// Look-ahead per speed [s]; default the driver crate's.
+        /// Preview time: the preview distance per speed [s]; default the driver crate's.
         lookahead_time_secs: Option<f64>,
         /// The driver's steering lag (first-order time constant) [s]; default the driver
         /// crate's.
