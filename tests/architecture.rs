@@ -43,19 +43,25 @@ const FORBIDDEN_IN_CLOSURE: &[&str] = &[
 /// Name prefixes a pure crate must not depend on directly: it returns data, it never logs.
 const FORBIDDEN_DIRECT: &[&str] = &["log", "tracing", "env_logger", "indicatif", "anyhow"];
 
-fn metadata() -> Value {
+/// Runs `cargo ARGS` in the workspace and returns its standard output.
+fn cargo(args: &[&str]) -> Vec<u8> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
     let output = Command::new(cargo)
-        .args(["metadata", "--format-version", "1", "--locked"])
+        .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
-        .expect("cargo metadata runs");
+        .expect("cargo runs");
     assert!(
         output.status.success(),
-        "{}",
+        "cargo {args:?}: {}",
         String::from_utf8_lossy(&output.stderr)
     );
-    serde_json::from_slice(&output.stdout).expect("cargo metadata prints JSON")
+    output.stdout
+}
+
+fn metadata() -> Value {
+    serde_json::from_slice(&cargo(&["metadata", "--format-version", "1", "--locked"]))
+        .expect("cargo metadata prints JSON")
 }
 
 /// id → (name, ids of normal, non-dev, non-build dependencies)
@@ -124,11 +130,27 @@ fn closure(graph: &BTreeMap<String, (String, Vec<String>)>, root: &str) -> BTree
     seen.into_iter().map(|id| graph[&id].0.clone()).collect()
 }
 
+/// `package`'s normal-dependency closure with the features a build of that package alone turns
+/// on (`cargo tree -p`). `cargo metadata` unifies features across the workspace, so optional
+/// support a recorder enables in a shared dependency (serde in a math crate, say) would show up
+/// in every crate that uses that dependency.
+fn own_closure(package: &str) -> BTreeSet<String> {
+    let tree = cargo(&[
+        "tree", "-p", package, "-e", "normal", "--prefix", "none", "--format", "{p}", "--locked",
+    ]);
+    String::from_utf8_lossy(&tree)
+        .lines()
+        .filter_map(|line| line.split_whitespace().next())
+        .filter(|name| *name != package)
+        .map(str::to_owned)
+        .collect()
+}
+
 #[test]
 fn pure_crates_depend_on_no_simulator_format_or_logging_crate() {
     let graph = normal_graph(&metadata());
     for pure in PURE_CRATES {
-        let deps = closure(&graph, pure);
+        let deps = own_closure(pure);
         let offending: Vec<_> = deps
             .iter()
             .filter(|name| {
@@ -188,6 +210,9 @@ fn the_simulator_knows_nothing_of_recorders_or_the_command_line() {
     let deps = closure(&graph, "airride-sim");
     for forbidden in [
         "airride-record",
+        "airride-rerun",
+        "airride-mcap",
+        "foxglove",
         "airride-report",
         "airride-cli",
         "clap",
@@ -204,6 +229,42 @@ fn the_simulator_knows_nothing_of_recorders_or_the_command_line() {
             .iter()
             .any(|d| d.starts_with("re_") || d.starts_with("rerun") || d.starts_with("mcap")),
         "airride-sim depends on a recording crate"
+    );
+}
+
+#[test]
+fn recorders_share_a_format_neutral_core_and_stay_apart() {
+    let graph = normal_graph(&metadata());
+    // The shared core (signals, scene, atomic files, CSV) pulls in no recording library.
+    let core = closure(&graph, "airride-record");
+    let libraries: Vec<_> = core
+        .iter()
+        .filter(|d| {
+            d.starts_with("re_")
+                || d.starts_with("rerun")
+                || d.starts_with("mcap")
+                || d.starts_with("foxglove")
+                || d.starts_with("prost")
+        })
+        .collect();
+    assert!(
+        libraries.is_empty(),
+        "airride-record depends on {libraries:?}"
+    );
+    // Each format writer builds without the other's library.
+    let rerun = closure(&graph, "airride-rerun");
+    // (The Rerun SDK reads MCAP itself; what is ours to keep apart is the writer and Foxglove.)
+    assert!(
+        !rerun.contains("airride-mcap") && !rerun.contains("foxglove"),
+        "airride-rerun depends on the MCAP writer or its libraries"
+    );
+    let mcap = closure(&graph, "airride-mcap");
+    assert!(
+        !mcap.contains("airride-rerun")
+            && !mcap
+                .iter()
+                .any(|d| d.starts_with("re_") || d.starts_with("rerun")),
+        "airride-mcap depends on the Rerun writer or its SDK"
     );
 }
 

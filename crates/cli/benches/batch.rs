@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use airride_cli::batch::{combinations, run_all};
+use airride_cli::batch::{Recording, combinations, run_all};
 use airride_sim::ValveMode;
 
 fn main() {
@@ -22,7 +22,14 @@ fn main() {
     for _ in 0..3 {
         for (slot, jobs) in [1, 2].into_iter().enumerate() {
             let started = Instant::now();
-            let rows = run_all(&combos, &overrides, jobs, &out, &|_| {});
+            let rows = run_all(
+                &combos,
+                &overrides,
+                jobs,
+                &out,
+                &Recording::default(),
+                &|_| {},
+            );
             assert!(rows.iter().all(|r| r.status == "ok"));
             best[slot] = best[slot].min(started.elapsed().as_secs_f64());
         }

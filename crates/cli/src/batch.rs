@@ -1,5 +1,6 @@
 //! Batches: every combination of scenarios, valve modes and swept parameters, run on N
-//! threads, each run's CSV kept, one summary table written as CSV, JSON and Markdown.
+//! threads, each run's CSV kept (and, on request, its Rerun and MCAP recordings), one summary
+//! table written as CSV, JSON and Markdown.
 //!
 //! The combination list is deterministic (scenarios × valve modes × sweep values, in the order
 //! given), so `--shard K/N` takes a stable slice of it (every N-th combination, starting at the
@@ -11,9 +12,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use airride_record::CsvWriter;
-use airride_sim::indexes::{self, RunIndexes};
-use airride_sim::{Corner, RunModel, Simulation, Summarizer, ValveMode};
+use airride_sim::indexes::RunIndexes;
+use airride_sim::{Corner, RunModel, ValveMode};
+
+use crate::runner::{self, Outputs};
 use serde::{Deserialize, Serialize};
 
 /// One `key=v1,v2,…` sweep.
@@ -212,7 +214,12 @@ pub struct Row {
 }
 
 /// The outcome of one run: its row (and its CSV, written under `runs/`).
-fn run_one(c: &Combination, base_overrides: &[(String, String)], out: &Path) -> Row {
+fn run_one(
+    c: &Combination,
+    base_overrides: &[(String, String)],
+    out: &Path,
+    recording: &Recording,
+) -> Row {
     let settings = c
         .settings
         .iter()
@@ -220,7 +227,7 @@ fn run_one(c: &Combination, base_overrides: &[(String, String)], out: &Path) -> 
         .collect::<Vec<_>>()
         .join(";");
     let mut row = empty_row(c.index, c.id(), c.scenario.display().to_string(), settings);
-    match simulate(c, base_overrides, out) {
+    match simulate(c, base_overrides, out, recording) {
         Ok((model, summary, ix)) => fill(&mut row, &model, &summary, &ix),
         Err(e) => {
             row.valves = c.valves.map_or_else(String::new, |v| v.name().to_owned());
@@ -291,10 +298,22 @@ fn fill(row: &mut Row, model: &RunModel, summary: &airride_sim::RunSummary, ix: 
         .sum();
 }
 
+/// Where a batch records its runs besides their CSVs (`--rrd-dir`, `--mcap-dir`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Recording {
+    /// One `<id>.rrd` per run here.
+    pub rrd_dir: Option<PathBuf>,
+    /// One `<id>.mcap` per run here.
+    pub mcap_dir: Option<PathBuf>,
+    /// Pose rate of the 3D recordings [Hz] (default: every recorded step).
+    pub pose_rate_hz: Option<f64>,
+}
+
 fn simulate(
     c: &Combination,
     base_overrides: &[(String, String)],
     out: &Path,
+    recording: &Recording,
 ) -> Result<(Arc<RunModel>, airride_sim::RunSummary, RunIndexes), String> {
     let mut overrides = base_overrides.to_vec();
     overrides.extend(c.settings.iter().cloned());
@@ -303,25 +322,22 @@ fn simulate(
         model = model.with_valves(v).map_err(|e| e.to_string())?;
     }
     let model = Arc::new(model);
-    let mut sim = Simulation::new(Arc::clone(&model)).map_err(|e| e.to_string())?;
-    let csv_path = out.join("runs").join(format!("{}.csv", c.id()));
-    let mut writer = CsvWriter::create(&csv_path).map_err(|e| e.to_string())?;
-    let mut summary = Summarizer::new(model.duration_secs);
-    let mut records = Vec::new();
-    let every = u64::from(model.record_every_steps);
-    let mut step = 0_u64;
-    while !sim.is_finished() {
-        let r = sim.step().map_err(|e| e.to_string())?;
-        step += 1;
-        summary.add(r);
-        records.push(*r);
-        if step.is_multiple_of(every) {
-            writer.write(r).map_err(|e| e.to_string())?;
-        }
-    }
-    writer.finish().map_err(|e| e.to_string())?;
-    let ix = indexes::compute(&records, model.step_secs);
-    Ok((model, summary.finish(), ix))
+    let id = c.id();
+    let outputs = Outputs {
+        csv: Some(out.join("runs").join(format!("{id}.csv"))),
+        rrd: recording
+            .rrd_dir
+            .as_ref()
+            .map(|d| d.join(format!("{id}.rrd"))),
+        connect: None,
+        mcap: recording
+            .mcap_dir
+            .as_ref()
+            .map(|d| d.join(format!("{id}.mcap"))),
+        pose_rate_hz: recording.pose_rate_hz,
+    };
+    let outcome = runner::simulate(&model, &outputs, |_, _| {}).map_err(|e| e.to_string())?;
+    Ok((model, outcome.summary, outcome.indexes))
 }
 
 /// Runs `combos` on `jobs` threads and returns their rows in combination order. `progress` is
@@ -331,6 +347,7 @@ pub fn run_all(
     base_overrides: &[(String, String)],
     jobs: usize,
     out: &Path,
+    recording: &Recording,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Vec<Row> {
     let next = AtomicUsize::new(0);
@@ -343,7 +360,7 @@ pub fn run_all(
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(c) = combos.get(i) else { break };
-                    let row = run_one(c, base_overrides, out);
+                    let row = run_one(c, base_overrides, out, recording);
                     results.lock().expect("no worker panics holding the lock")[i] = Some(row);
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1);
                 }

@@ -5,11 +5,9 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::time::Instant;
 
-use airride_record::CsvWriter;
-use airride_sim::indexes::{self, RunIndexes};
-use airride_sim::{
-    Corner, RunModel, RunSummary, SimError, Simulation, StepRecord, Summarizer, ValveMode,
-};
+use airride_cli::runner::{Outcome, Outputs, RunError};
+use airride_sim::indexes::RunIndexes;
+use airride_sim::{Corner, RunModel, RunSummary, SimError, Simulation, ValveMode};
 use clap::{Parser, Subcommand, ValueEnum};
 
 #[derive(Parser, Debug)]
@@ -28,7 +26,13 @@ enum Command {
     /// Run one scenario and print a summary.
     #[command(after_help = "Examples:\n  airride run scenarios/step-steer.toml\n  \
         airride run scenarios/bump.toml --valves hard --csv out/bump-hard.csv\n  \
-        airride run scenarios/step-steer.toml --set driver.steering.steering_wheel_deg=-60")]
+        airride run scenarios/step-steer.toml --set driver.steering.steering_wheel_deg=-60\n  \
+        airride run scenarios/paper-chicane.toml --rrd out/chicane.rrd      # then: rerun out/chicane.rrd\n  \
+        airride run scenarios/paper-chicane.toml --connect                  # into a running `rerun` viewer\n  \
+        airride run scenarios/double-lane-change.toml --mcap out/dlc.mcap   # Foxglove or Rerun\n\n\
+        Recordings hold the car in 3D (URDF visuals posed every recorded step, or at --pose-rate-hz),\n\
+        the road, the path and gates, the tire forces as arrows, and every CSV signal on the\n\
+        simulated-time timeline; .rrd files open with a layout of the car beside roll and pitch.")]
     Run {
         /// The scenario file (TOML).
         scenario: PathBuf,
@@ -42,6 +46,19 @@ enum Command {
         /// prefix, a vehicle field (`vehicle.damper.rebound_n_s_per_m=2000`). Repeatable.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
+        /// Write a Rerun recording here (.rrd).
+        #[arg(long)]
+        rrd: Option<PathBuf>,
+        /// Stream the recording to a running Rerun viewer: HOST:PORT or a
+        /// rerun+http://HOST:PORT/proxy URL (default 127.0.0.1:9876, where `rerun` listens).
+        #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "")]
+        connect: Option<String>,
+        /// Write an MCAP recording here (Foxglove protobuf schemas).
+        #[arg(long)]
+        mcap: Option<PathBuf>,
+        /// Pose the car in .rrd and MCAP recordings at this rate (default: every recorded step).
+        #[arg(long, value_name = "HZ")]
+        pose_rate_hz: Option<f64>,
         /// Print the summary and indexes as one JSON object instead of text.
         #[arg(long)]
         json: bool,
@@ -51,8 +68,10 @@ enum Command {
         after_help = "Examples:\n  airride batch scenarios/paper-chicane.toml scenarios/paper-braking.toml \\\n      --valves soft,hard,basic,paper,multichamber --out out/paper\n  \
         airride batch scenarios/paper-chicane.toml --valves multichamber \\\n      --sweep controller.t1_n=200,300,400 --jobs 2 --out out/t1\n  \
         airride batch scenarios/*.toml --shard 2/3 --out out/shard2   # then: airride merge --out out/all out/shard*\n\n\
-        Writes OUT/summary.csv, OUT/summary.json, OUT/summary.md and OUT/runs/<id>.csv. A failed run is\n\
-        reported in the summary with its error; the others complete; the exit code is then 1."
+        airride batch scenarios/paper-*.toml --valves hard,multichamber --rrd-dir out/rrd --mcap-dir out/mcap --out out/rec\n\n\
+        Writes OUT/summary.csv, OUT/summary.json, OUT/summary.md and OUT/runs/<id>.csv (and <id>.rrd,\n\
+        <id>.mcap in the recording folders). A failed run is reported in the summary with its error;\n\
+        the others complete; the exit code is then 1."
     )]
     Batch {
         /// Scenario files.
@@ -76,6 +95,15 @@ enum Command {
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
+        /// Write each run's Rerun recording to DIR/<id>.rrd.
+        #[arg(long, value_name = "DIR")]
+        rrd_dir: Option<PathBuf>,
+        /// Write each run's MCAP recording to DIR/<id>.mcap.
+        #[arg(long, value_name = "DIR")]
+        mcap_dir: Option<PathBuf>,
+        /// Pose rate of the recordings' 3D car (default: every recorded step).
+        #[arg(long, value_name = "HZ")]
+        pose_rate_hz: Option<f64>,
     },
     /// Join the outputs of sharded batches into one summary (the unsharded batch's).
     #[command(
@@ -168,9 +196,32 @@ fn main() -> ExitCode {
             scenario,
             valves,
             csv,
+            rrd,
+            connect,
+            mcap,
+            pose_rate_hz,
             overrides,
             json,
-        } => run(scenario, valves, csv, overrides, json),
+        } => {
+            let connect = match connect
+                .map(|a| airride_cli::runner::connect_url(Some(&a)))
+                .transpose()
+            {
+                Ok(c) => c,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let outputs = Outputs {
+                csv,
+                rrd,
+                connect,
+                mcap,
+                pose_rate_hz,
+            };
+            run(scenario, valves, outputs, overrides, json)
+        }
         Command::Batch {
             scenarios,
             valves,
@@ -179,7 +230,23 @@ fn main() -> ExitCode {
             jobs,
             shard,
             out,
-        } => batch(scenarios, valves, sweeps, overrides, jobs, shard, out),
+            rrd_dir,
+            mcap_dir,
+            pose_rate_hz,
+        } => batch(BatchRequest {
+            scenarios,
+            valves,
+            sweeps,
+            overrides,
+            jobs,
+            shard,
+            out,
+            recording: airride_cli::batch::Recording {
+                rrd_dir,
+                mcap_dir,
+                pose_rate_hz,
+            },
+        }),
         Command::Merge { dirs, out } => merge(dirs, out),
         Command::Check { files } => check(files),
         Command::Compare {
@@ -205,7 +272,7 @@ fn parse_overrides(raw: &[String]) -> Result<Vec<(String, String)>, String> {
 fn run(
     scenario: PathBuf,
     valves: Option<Valves>,
-    csv: Option<PathBuf>,
+    mut outputs: Outputs,
     overrides: Vec<String>,
     json: bool,
 ) -> ExitCode {
@@ -235,11 +302,13 @@ fn run(
             }
         };
     }
-    let csv_path = csv.or_else(|| model.csv_path.clone());
+    outputs.csv = outputs.csv.or_else(|| model.csv_path.clone());
     let model = Arc::new(model);
     let started = Instant::now();
-    match simulate(&model, csv_path.as_ref()) {
-        Ok((summary, indexes)) if json => {
+    match simulate(&model, &outputs) {
+        Ok(Outcome {
+            summary, indexes, ..
+        }) if json => {
             let row = airride_cli::batch::single_row(&scenario, &model, &summary, &indexes);
             match serde_json::to_string_pretty(&row) {
                 Ok(text) => {
@@ -252,15 +321,22 @@ fn run(
                 }
             }
         }
-        Ok((summary, indexes)) => {
+        Ok(outcome) => {
             print_summary(
                 &model,
-                &summary,
+                &outcome.summary,
                 started.elapsed().as_secs_f64(),
-                csv_path.as_ref(),
+                &outcome.written,
             );
-            print_indexes(&indexes);
+            if let Some(url) = &outputs.connect {
+                println!("  streamed to {url}");
+            }
+            print_indexes(&outcome.indexes);
             ExitCode::SUCCESS
+        }
+        Err(e @ RunError::Option(_)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
         }
         Err(e) => {
             eprintln!("error: {e}");
@@ -274,64 +350,23 @@ fn run(
     }
 }
 
-#[derive(Debug)]
-enum RunError {
-    Sim(SimError),
-    Record(airride_record::RecordError),
-}
-
-impl std::fmt::Display for RunError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            RunError::Sim(e) => e.fmt(f),
-            RunError::Record(e) => e.fmt(f),
-        }
-    }
-}
-
-fn simulate(
-    model: &Arc<RunModel>,
-    csv: Option<&PathBuf>,
-) -> Result<(RunSummary, RunIndexes), RunError> {
-    let mut sim = Simulation::new(Arc::clone(model)).map_err(RunError::Sim)?;
-    let mut writer = csv
-        .map(|p| CsvWriter::create(p))
-        .transpose()
-        .map_err(RunError::Record)?;
-    let mut summary = Summarizer::new(model.duration_secs);
-    let every = u64::from(model.record_every_steps);
-    let mut step = 0_u64;
-    let (_, total) = sim.progress();
-    let mut records: Vec<StepRecord> = Vec::with_capacity(total as usize);
-    // Long runs (over 10 s of simulated time) show a progress bar on a terminal.
+/// Runs `model` with `outputs`, with a progress bar on a terminal for runs over 10 s of
+/// simulated time.
+fn simulate(model: &Arc<RunModel>, outputs: &Outputs) -> Result<Outcome, RunError> {
+    let (_, total) = Simulation::new(Arc::clone(model))
+        .map_err(RunError::Sim)?
+        .progress();
     let bar = progress_bar(
         total,
         model.duration_secs > 10.0,
         "{bar:40} {percent:>3}% simulated {msg} ({eta} left)",
     );
-    while !sim.is_finished() {
-        let record = sim.step().map_err(RunError::Sim)?;
-        step += 1;
-        if step.is_multiple_of(200) {
-            bar.set_position(step);
-            bar.set_message(format!("{:.1} s", record.time_s));
-        }
-        summary.add(record);
-        records.push(*record);
-        if let Some(w) = writer.as_mut()
-            && step.is_multiple_of(every)
-        {
-            w.write(record).map_err(RunError::Record)?;
-        }
-    }
+    let outcome = airride_cli::runner::simulate(model, outputs, |step, time_s| {
+        bar.set_position(step);
+        bar.set_message(format!("{time_s:.1} s"));
+    });
     bar.finish_and_clear();
-    if let Some(w) = writer {
-        w.finish().map_err(RunError::Record)?;
-    }
-    Ok((
-        summary.finish(),
-        indexes::compute(&records, model.step_secs),
-    ))
+    outcome
 }
 
 fn print_indexes(ix: &RunIndexes) {
@@ -368,7 +403,7 @@ fn print_indexes(ix: &RunIndexes) {
     );
 }
 
-fn print_summary(model: &RunModel, s: &RunSummary, wall_secs: f64, csv: Option<&PathBuf>) {
+fn print_summary(model: &RunModel, s: &RunSummary, wall_secs: f64, written: &[PathBuf]) {
     println!(
         "{} ({} valves, {:.1} s at {} ms steps)",
         model.name,
@@ -404,12 +439,13 @@ fn print_summary(model: &RunModel, s: &RunSummary, wall_secs: f64, csv: Option<&
         wall_secs,
         s.duration_secs / wall_secs.max(1e-9)
     );
-    if let Some(p) = csv {
+    for p in written {
         println!("  wrote {}", p.display());
     }
 }
 
-fn batch(
+/// `airride batch`'s arguments.
+struct BatchRequest {
     scenarios: Vec<PathBuf>,
     valves: Vec<Valves>,
     sweeps: Vec<String>,
@@ -417,8 +453,21 @@ fn batch(
     jobs: Option<usize>,
     shard: Option<String>,
     out: PathBuf,
-) -> ExitCode {
+    recording: airride_cli::batch::Recording,
+}
+
+fn batch(request: BatchRequest) -> ExitCode {
     use airride_cli::batch::{self, Shard, Sweep};
+    let BatchRequest {
+        scenarios,
+        valves,
+        sweeps,
+        overrides,
+        jobs,
+        shard,
+        out,
+        recording,
+    } = request;
     let parsed = (|| -> Result<_, String> {
         let sweeps = sweeps
             .iter()
@@ -448,7 +497,7 @@ fn batch(
         "{bar:40} {pos}/{len} runs ({elapsed}, {eta} left)",
     );
     let progress = |done: usize| bar.set_position(done as u64);
-    let rows = batch::run_all(&combos, &overrides, jobs, &out, &progress);
+    let rows = batch::run_all(&combos, &overrides, jobs, &out, &recording, &progress);
     bar.finish_and_clear();
     if let Err(e) = batch::write_summary(&out, &rows) {
         eprintln!("error: {}: {e}", out.display());

@@ -176,17 +176,10 @@ fn a_bad_override_is_explained() {
 fn a_diverging_run_exits_1_and_writes_nothing() {
     let csv = scratch("diverged.csv");
     let _ = std::fs::remove_file(&csv);
-    // A 500 MN/m tire at a 5 ms step: the explicit tire spring is unstable (ω·dt ≈ 16).
-    let o = airride(&[
-        "run",
-        "scenarios/bump.toml",
-        "--set",
-        "vehicle.tire.vertical_stiffness_n_per_m=5e8",
-        "--set",
-        "step_secs=0.005",
-        "--csv",
-        csv.to_str().unwrap(),
-    ]);
+    let mut args = vec!["run", "scenarios/bump.toml"];
+    args.extend(common::DIVERGING);
+    args.extend(["--csv", csv.to_str().unwrap()]);
+    let o = airride(&args);
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
     assert!(e.contains("diverged at t =") && e.contains("stage"), "{e}");

@@ -39,3 +39,12 @@ pub fn scratch_file(group: &str, name: &str) -> PathBuf {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// Settings that make `scenarios/bump.toml` diverge: a 500 MN/m tire at a 5 ms step (the explicit
+/// tire spring is unstable, ω·dt ≈ 16).
+pub const DIVERGING: [&str; 4] = [
+    "--set",
+    "vehicle.tire.vertical_stiffness_n_per_m=5e8",
+    "--set",
+    "step_secs=0.005",
+];

@@ -1,0 +1,550 @@
+//! MCAP recordings of airride runs, with Foxglove's protobuf schemas so that Foxglove shows the
+//! car in 3D and plots every signal, and Rerun opens the file as well.
+//!
+//! Channels (log time = simulated time since the start of the run, in nanoseconds):
+//! - `/tf` (`foxglove.FrameTransform`): world from link, one message per URDF link per posed
+//!   sample (parent frame `world`, child frame the link's name);
+//! - `/scene` (`foxglove.SceneUpdate`): at the start, each link's visual geometry locked to its
+//!   frame, the road's profile patch, the path, the gates and the ground near them; later, the
+//!   ground blocks (`road/ground/<i>_<j>`, 40 m squares) the car comes near for the first time;
+//! - `/tire_forces` (`foxglove.SceneUpdate`): the four tires' road-plane forces as arrows at
+//!   the contact points, per posed sample (`FORCE_ARROW_M_PER_N` of the record crate's scene,
+//!   metres per newton);
+//! - `/signals` (`airride.Signals`): every whole-vehicle signal of the CSV as a field of the same
+//!   name, and the corner signals in the nested messages `fl`, `fr`, `rl`, `rr` (plot
+//!   `/signals.roll_rad` or `/signals.fl.stroke_m` in Foxglove). The schema is a protobuf
+//!   `FileDescriptorSet` built from the same signal table as the CSV columns.
+
+mod signals;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use airride_record::scene::{
+    CORNER_COLORS, FORCE_ARROW_M_PER_N, GroundTiler, LinkVisual, Scene, SurfaceMesh,
+    force_arrow_origin, ground_force_in_world,
+};
+use airride_record::signals::{Sample, Sampler};
+use airride_record::{AtomicFile, RecordError};
+use airride_sim::articulation::Geometry;
+use airride_sim::kinematics::Kinematics;
+use airride_sim::{Corner, RunModel, StepRecord};
+use foxglove::Encode;
+use foxglove::schemas::{
+    ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, FrameTransform, LinePrimitive, Point3,
+    Pose, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, TriangleListPrimitive,
+    Vector3, line_primitive,
+};
+
+pub use signals::{SIGNALS_SCHEMA_NAME, signals_file_descriptor_set};
+
+/// The frame every pose is given in.
+pub const WORLD_FRAME: &str = "world";
+/// Topics.
+pub const TF_TOPIC: &str = "/tf";
+/// See [`TF_TOPIC`].
+pub const SCENE_TOPIC: &str = "/scene";
+/// See [`TF_TOPIC`].
+pub const TIRE_FORCES_TOPIC: &str = "/tire_forces";
+/// See [`TF_TOPIC`].
+pub const SIGNALS_TOPIC: &str = "/signals";
+
+pub use airride_record::Options;
+
+#[derive(Debug, Clone, Copy)]
+struct Channels {
+    tf: u16,
+    scene: u16,
+    tire_forces: u16,
+    signals: u16,
+}
+
+/// An MCAP recording of one run. Call [`McapRecorder::record`] after every simulation step and
+/// [`McapRecorder::finish`] at the end; dropped unfinished (a failed run), it leaves no file.
+pub struct McapRecorder {
+    writer: mcap::Writer<AtomicFile>,
+    path: PathBuf,
+    channels: Channels,
+    sequence: u32,
+    sampler: Sampler,
+    /// One transform per link, its frame names filled in once.
+    transforms: Vec<FrameTransform>,
+    ground: GroundTiler,
+    buffer: Vec<u8>,
+}
+
+impl std::fmt::Debug for McapRecorder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("McapRecorder")
+            .field("path", &self.path)
+            .field("samples", &self.sampler.samples())
+            .finish_non_exhaustive()
+    }
+}
+
+fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordError {
+    RecordError::Writer {
+        target: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+fn timestamp(nanos: u64) -> Timestamp {
+    let sec = (nanos / 1_000_000_000).min(u64::from(u32::MAX)) as u32;
+    Timestamp::new(sec, (nanos % 1_000_000_000) as u32)
+}
+
+/// Simulated time as MCAP log time [ns].
+fn log_time_ns(time_s: f64) -> u64 {
+    (time_s * 1e9).round().max(0.0) as u64
+}
+
+fn color([r, g, b, a]: [u8; 4]) -> Color {
+    let c = |v: u8| f64::from(v) / 255.0;
+    Color {
+        r: c(r),
+        g: c(g),
+        b: c(b),
+        a: c(a),
+    }
+}
+
+fn point([x, y, z]: [f64; 3]) -> Point3 {
+    Point3 { x, y, z }
+}
+
+fn pose(position: [f64; 3], q: [f64; 4]) -> Pose {
+    Pose {
+        position: Some(Vector3 {
+            x: position[0],
+            y: position[1],
+            z: position[2],
+        }),
+        orientation: Some(Quaternion {
+            x: q[0],
+            y: q[1],
+            z: q[2],
+            w: q[3],
+        }),
+    }
+}
+
+const IDENTITY: [f64; 4] = [0.0, 0.0, 0.0, 1.0];
+
+/// The rotation taking +x onto the unit vector `d` (Foxglove arrows point along +x).
+fn rotation_from_x(d: [f64; 3]) -> [f64; 4] {
+    let w = 1.0 + d[0];
+    if w < 1e-9 {
+        return [0.0, 0.0, 1.0, 0.0];
+    }
+    let (x, y, z) = (0.0, -d[2], d[1]);
+    let n = (x * x + y * y + z * z + w * w).sqrt();
+    [x / n, y / n, z / n, w / n]
+}
+
+impl McapRecorder {
+    /// Creates `path` (moved into place only by [`McapRecorder::finish`]) and writes the schemas,
+    /// the channels and the static scene of `model`'s run.
+    pub fn create(path: &Path, model: &RunModel, options: Options) -> Result<Self, RecordError> {
+        let file = AtomicFile::create(path)?;
+        let err = |e: mcap::McapError| mcap_error(path, e);
+        let mut writer = mcap::WriteOptions::new()
+            // LZ4: a few times cheaper than zstd for a little larger files; every MCAP reader
+            // (Foxglove, Rerun, the mcap libraries) reads both.
+            .compression(Some(mcap::Compression::Lz4))
+            .profile("")
+            .library(concat!("airride ", env!("CARGO_PKG_VERSION")))
+            .create(file)
+            .map_err(err)?;
+        let channel = |writer: &mut mcap::Writer<AtomicFile>,
+                       topic: &str,
+                       schema: foxglove::Schema|
+         -> Result<u16, RecordError> {
+            let schema_id = writer
+                .add_schema(&schema.name, &schema.encoding, &schema.data)
+                .map_err(err)?;
+            writer
+                .add_channel(schema_id, topic, "protobuf", &BTreeMap::new())
+                .map_err(err)
+        };
+        let schema = |s: Option<foxglove::Schema>| s.expect("Foxglove schemas have descriptors");
+        let channels = Channels {
+            tf: channel(&mut writer, TF_TOPIC, schema(FrameTransform::get_schema()))?,
+            scene: channel(&mut writer, SCENE_TOPIC, schema(SceneUpdate::get_schema()))?,
+            tire_forces: channel(
+                &mut writer,
+                TIRE_FORCES_TOPIC,
+                schema(SceneUpdate::get_schema()),
+            )?,
+            signals: channel(
+                &mut writer,
+                SIGNALS_TOPIC,
+                foxglove::Schema::new(
+                    SIGNALS_SCHEMA_NAME,
+                    "protobuf",
+                    signals_file_descriptor_set(),
+                ),
+            )?,
+        };
+        let scene = Scene::new(model);
+        let mut ground = GroundTiler::new(&model.road);
+        let first_blocks = ground.reach_scene(&scene, model.initial.position_xy_m);
+        let mut recorder = Self {
+            writer,
+            path: path.to_owned(),
+            channels,
+            sequence: 0,
+            sampler: Sampler::new(model.record_every_steps, options.pose_every_samples),
+            transforms: scene
+                .links
+                .iter()
+                .map(|l| FrameTransform {
+                    parent_frame_id: WORLD_FRAME.to_owned(),
+                    child_frame_id: l.name.clone(),
+                    ..FrameTransform::default()
+                })
+                .collect(),
+            ground,
+            buffer: Vec::with_capacity(4096),
+        };
+        let mut update = scene_update(&scene);
+        update.entities.extend(ground_entities(first_blocks, 0));
+        recorder.write(channels.scene, 0, &update)?;
+        Ok(recorder)
+    }
+
+    fn write(
+        &mut self,
+        channel_id: u16,
+        log_time: u64,
+        message: &impl Encode,
+    ) -> Result<(), RecordError> {
+        self.buffer.clear();
+        message
+            .encode(&mut self.buffer)
+            .map_err(|e| mcap_error(&self.path, e))?;
+        self.write_buffer(channel_id, log_time)
+    }
+
+    fn write_buffer(&mut self, channel_id: u16, log_time: u64) -> Result<(), RecordError> {
+        self.sequence = self.sequence.wrapping_add(1);
+        self.writer
+            .write_to_known_channel(
+                &mcap::records::MessageHeader {
+                    channel_id,
+                    sequence: self.sequence,
+                    log_time,
+                    publish_time: log_time,
+                },
+                &self.buffer,
+            )
+            .map_err(|e| mcap_error(&self.path, e))
+    }
+
+    /// Takes the state after one simulation step: recorded when the step is one of the
+    /// scenario's recorded steps (as in the CSV).
+    pub fn record(
+        &mut self,
+        record: &StepRecord,
+        kinematics: &Kinematics,
+    ) -> Result<(), RecordError> {
+        let posed = match self.sampler.step() {
+            Sample::Skip => return Ok(()),
+            Sample::Signals => false,
+            Sample::Posed => true,
+        };
+        let t = log_time_ns(record.time_s);
+        self.buffer.clear();
+        signals::encode(record, &mut self.buffer);
+        self.write_buffer(self.channels.signals, t)?;
+        if !posed {
+            return Ok(());
+        }
+        let blocks = self
+            .ground
+            .reach(record.position_m[0], record.position_m[1]);
+        if !blocks.is_empty() {
+            let update = SceneUpdate {
+                deletions: Vec::new(),
+                entities: ground_entities(blocks, t),
+            };
+            self.write(self.channels.scene, t, &update)?;
+        }
+        let mut transforms = std::mem::take(&mut self.transforms);
+        for (transform, link) in transforms.iter_mut().zip(&kinematics.links) {
+            let q = link.rotation;
+            transform.timestamp = Some(timestamp(t));
+            transform.translation = Some(Vector3 {
+                x: link.origin.x,
+                y: link.origin.y,
+                z: link.origin.z,
+            });
+            transform.rotation = Some(Quaternion {
+                x: q.x,
+                y: q.y,
+                z: q.z,
+                w: q.w,
+            });
+            let written = self.write(self.channels.tf, t, transform);
+            if written.is_err() {
+                self.transforms = transforms;
+                return written;
+            }
+        }
+        self.transforms = transforms;
+        let arrows = Corner::ALL
+            .iter()
+            .map(|&c| {
+                let f = ground_force_in_world(record, c);
+                let norm = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+                // A tire without force (off the ground) keeps its arrow, with zero length.
+                let direction = if norm > 1e-9 {
+                    f.map(|v| v / norm)
+                } else {
+                    [1.0, 0.0, 0.0]
+                };
+                let length = norm * FORCE_ARROW_M_PER_N;
+                ArrowPrimitive {
+                    pose: Some(pose(
+                        force_arrow_origin(record, c),
+                        rotation_from_x(direction),
+                    )),
+                    shaft_length: 0.8 * length,
+                    shaft_diameter: 0.04,
+                    head_length: 0.2 * length,
+                    head_diameter: 0.09,
+                    color: Some(color(CORNER_COLORS[c as usize])),
+                }
+            })
+            .collect();
+        let update = SceneUpdate {
+            deletions: Vec::new(),
+            entities: vec![SceneEntity {
+                timestamp: Some(timestamp(t)),
+                frame_id: WORLD_FRAME.to_owned(),
+                id: "tire_forces".to_owned(),
+                arrows,
+                ..SceneEntity::default()
+            }],
+        };
+        self.write(self.channels.tire_forces, t, &update)
+    }
+
+    /// Number of samples recorded so far (as many as the CSV's rows).
+    pub fn samples(&self) -> u64 {
+        self.sampler.samples()
+    }
+
+    /// Writes the summary section and moves the file into place.
+    pub fn finish(mut self) -> Result<PathBuf, RecordError> {
+        self.writer
+            .finish()
+            .map_err(|e| mcap_error(&self.path, e))?;
+        self.writer.into_inner().finish()
+    }
+}
+
+/// The static scene as one update: links (frame-locked), road, path and gates.
+fn scene_update(scene: &Scene) -> SceneUpdate {
+    let mut entities: Vec<SceneEntity> = scene
+        .links
+        .iter()
+        .map(|link| {
+            let mut entity = SceneEntity {
+                timestamp: Some(timestamp(0)),
+                frame_id: link.name.clone(),
+                id: format!("car/{}", link.name),
+                frame_locked: true,
+                ..SceneEntity::default()
+            };
+            for visual in &link.visuals {
+                add_visual(&mut entity, visual);
+            }
+            entity
+        })
+        .collect();
+    for mesh in &scene.road {
+        entities.push(SceneEntity {
+            timestamp: Some(timestamp(0)),
+            frame_id: WORLD_FRAME.to_owned(),
+            id: format!("road/{}", mesh.name),
+            triangles: vec![triangles(mesh)],
+            ..SceneEntity::default()
+        });
+    }
+    if !scene.path.is_empty() {
+        entities.push(SceneEntity {
+            timestamp: Some(timestamp(0)),
+            frame_id: WORLD_FRAME.to_owned(),
+            id: "path".to_owned(),
+            lines: vec![line(&scene.path, [250, 220, 70, 255], 0.06)],
+            ..SceneEntity::default()
+        });
+    }
+    if !scene.cones.is_empty() {
+        entities.push(SceneEntity {
+            timestamp: Some(timestamp(0)),
+            frame_id: WORLD_FRAME.to_owned(),
+            id: "gates".to_owned(),
+            lines: scene
+                .gate_lines
+                .iter()
+                .map(|l| line(l, [255, 255, 255, 255], 0.08))
+                .collect(),
+            cylinders: scene
+                .cones
+                .iter()
+                .map(|&p| CylinderPrimitive {
+                    pose: Some(pose([p[0], p[1], p[2] + 0.25], IDENTITY)),
+                    size: Some(Vector3 {
+                        x: 0.3,
+                        y: 0.3,
+                        z: 0.5,
+                    }),
+                    bottom_scale: 1.0,
+                    top_scale: 0.15,
+                    color: Some(color([255, 120, 20, 255])),
+                })
+                .collect(),
+            ..SceneEntity::default()
+        });
+    }
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities,
+    }
+}
+
+/// Ground blocks as scene entities `road/ground/<i>_<j>`.
+fn ground_entities(blocks: Vec<(String, SurfaceMesh)>, log_time: u64) -> Vec<SceneEntity> {
+    blocks
+        .into_iter()
+        .map(|(id, mesh)| SceneEntity {
+            timestamp: Some(timestamp(log_time)),
+            frame_id: WORLD_FRAME.to_owned(),
+            id: format!("road/ground/{id}"),
+            triangles: vec![triangles(&mesh)],
+            ..SceneEntity::default()
+        })
+        .collect()
+}
+
+fn line(points: &[[f64; 3]], rgba: [u8; 4], thickness_m: f64) -> LinePrimitive {
+    LinePrimitive {
+        r#type: line_primitive::Type::LineStrip as i32,
+        pose: Some(pose([0.0; 3], IDENTITY)),
+        thickness: thickness_m,
+        scale_invariant: false,
+        points: points.iter().map(|&p| point(p)).collect(),
+        color: Some(color(rgba)),
+        colors: Vec::new(),
+        indices: Vec::new(),
+    }
+}
+
+fn triangles(mesh: &SurfaceMesh) -> TriangleListPrimitive {
+    TriangleListPrimitive {
+        pose: Some(pose([0.0; 3], IDENTITY)),
+        points: mesh.vertices_m.iter().map(|&p| point(p)).collect(),
+        color: None,
+        colors: mesh.colors.iter().map(|&c| color(c)).collect(),
+        indices: mesh.triangles.iter().flatten().copied().collect(),
+    }
+}
+
+fn add_visual(entity: &mut SceneEntity, visual: &LinkVisual) {
+    let t = &visual.link_from_visual;
+    let q = t.rotation;
+    let at = pose(t.translation.to_array(), [q.x, q.y, q.z, q.w]);
+    let rgba = Some(color(visual.color));
+    match &visual.geometry {
+        Geometry::Box { size_m } => entity.cubes.push(CubePrimitive {
+            pose: Some(at),
+            size: Some(Vector3 {
+                x: size_m[0],
+                y: size_m[1],
+                z: size_m[2],
+            }),
+            color: rgba,
+        }),
+        Geometry::Cylinder { radius_m, length_m } => entity.cylinders.push(CylinderPrimitive {
+            pose: Some(at),
+            size: Some(Vector3 {
+                x: 2.0 * radius_m,
+                y: 2.0 * radius_m,
+                z: *length_m,
+            }),
+            bottom_scale: 1.0,
+            top_scale: 1.0,
+            color: rgba,
+        }),
+        Geometry::Sphere { radius_m } => entity.spheres.push(SpherePrimitive {
+            pose: Some(at),
+            size: Some(Vector3 {
+                x: 2.0 * radius_m,
+                y: 2.0 * radius_m,
+                z: 2.0 * radius_m,
+            }),
+            color: rgba,
+        }),
+        Geometry::Mesh { filename, scale } => {
+            entity.models.push(foxglove::schemas::ModelPrimitive {
+                pose: Some(at),
+                scale: Some(Vector3 {
+                    x: scale[0],
+                    y: scale[1],
+                    z: scale[2],
+                }),
+                color: rgba,
+                override_color: false,
+                url: format!("file://{filename}"),
+                media_type: String::new(),
+                data: Default::default(),
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+        // v' = v + 2w (u × v) + 2 u × (u × v)
+        let u = [q[0], q[1], q[2]];
+        let cross = |a: [f64; 3], b: [f64; 3]| {
+            [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ]
+        };
+        let uv = cross(u, v);
+        let uuv = cross(u, uv);
+        [0, 1, 2].map(|i| v[i] + 2.0 * q[3] * uv[i] + 2.0 * uuv[i])
+    }
+
+    #[test]
+    fn arrow_rotation_takes_x_onto_the_force() {
+        for d in [
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [-1.0, 0.0, 0.0],
+            [0.6, -0.48, 0.64],
+        ] {
+            let r = rotate(rotation_from_x(d), [1.0, 0.0, 0.0]);
+            for i in 0..3 {
+                assert!((r[i] - d[i]).abs() < 1e-12, "{d:?} -> {r:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn log_time_is_simulated_nanoseconds() {
+        assert_eq!(log_time_ns(0.001), 1_000_000);
+        assert_eq!(log_time_ns(19.0), 19_000_000_000);
+        let ts = timestamp(19_000_000_001);
+        assert_eq!((ts.sec(), ts.nsec()), (19, 1));
+    }
+}

@@ -1,0 +1,408 @@
+//! What a 3D viewer draws of a run besides the car's motion, in world coordinates (ISO 8855:
+//! x forward, y left, z up; metres): the road surface as triangle meshes, the path the driver
+//! follows, the ISO 3888-1 gates as cones and lane lines, and each link's visual geometry from
+//! the URDF. Built once per run from the compiled model; the Rerun and MCAP writers turn it
+//! into their own primitives, so both show the same scene.
+
+use airride_driver::{Gate, Path};
+use airride_road::Road;
+use airride_sim::RunModel;
+use airride_sim::articulation::{Geometry, Transform};
+
+/// Side of a ground tile [m] (a checkerboard that makes the motion visible on a flat road).
+const GROUND_TILE_M: f64 = 5.0;
+/// Ground tiles per block side: the ground is laid in square blocks of
+/// `GROUND_TILE_M * GROUND_BLOCK_TILES` metres around wherever the car goes.
+const GROUND_BLOCK_TILES: usize = 8;
+/// Margin of the drawn path beyond the distance the run can cover [m].
+const PATH_MARGIN_M: f64 = 30.0;
+/// At most this many samples along and across a height-field patch in the profile mesh.
+const MAX_PROFILE_COLUMNS: usize = 4_000;
+const MAX_PROFILE_ROWS: usize = 64;
+/// Height of drawn lines above the road [m] (no z-fighting with the surface).
+const LINE_LIFT_M: f64 = 0.01;
+/// Largest cone spacing along a gate's lane lines [m].
+const CONE_SPACING_M: f64 = 2.0;
+/// Spacing of the samples of a drawn path [m].
+const PATH_SAMPLE_M: f64 = 0.5;
+/// Ground tiles sit this far below the lowest road point [m].
+const GROUND_DROP_M: f64 = 0.003;
+
+/// A triangle mesh with one colour per vertex.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SurfaceMesh {
+    /// Its name (`ground`, `profile`).
+    pub name: &'static str,
+    /// Vertex positions, world [m].
+    pub vertices_m: Vec<[f64; 3]>,
+    /// Vertex indices, counter-clockwise seen from above.
+    pub triangles: Vec<[u32; 3]>,
+    /// sRGB colour with alpha, per vertex.
+    pub colors: Vec<[u8; 4]>,
+}
+
+impl SurfaceMesh {
+    fn push_vertex(&mut self, p: [f64; 3], color: [u8; 4]) -> u32 {
+        self.vertices_m.push(p);
+        self.colors.push(color);
+        (self.vertices_m.len() - 1) as u32
+    }
+}
+
+/// One visual element of a link, posed in the link frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkVisual {
+    /// Its pose in the link frame.
+    pub link_from_visual: Transform,
+    /// Its shape.
+    pub geometry: Geometry,
+    /// sRGB colour with alpha.
+    pub color: [u8; 4],
+}
+
+/// A link of the car and what to draw of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneLink {
+    /// The URDF link name.
+    pub name: String,
+    /// Its visual elements.
+    pub visuals: Vec<LinkVisual>,
+}
+
+/// The static scene of a run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Scene {
+    /// The car's links, in the articulation's order (the order of
+    /// [`airride_sim::kinematics::Kinematics::links`]).
+    pub links: Vec<SceneLink>,
+    /// The sampled patch of an obstacle or random road (none on a flat road). The ground
+    /// around it comes in blocks from a [`GroundTiler`], as the car reaches them.
+    pub road: Vec<SurfaceMesh>,
+    /// The path the driver follows, sampled on the road surface [m].
+    pub path: Vec<[f64; 3]>,
+    /// Cones of the gates [m].
+    pub cones: Vec<[f64; 3]>,
+    /// Lane lines of the gates, one polyline each [m].
+    pub gate_lines: Vec<Vec<[f64; 3]>>,
+}
+
+/// Corner colours of plots and force arrows: fl, fr, rl, rr.
+pub const CORNER_COLORS: [[u8; 4]; 4] = [
+    [230, 85, 60, 255],
+    [60, 140, 230, 255],
+    [240, 170, 40, 255],
+    [70, 180, 110, 255],
+];
+
+/// Scale of the tire force arrows [m/N]: a 2 kN side force draws as 1.6 m.
+pub const FORCE_ARROW_M_PER_N: f64 = 8.0e-4;
+/// Tire force arrows start this far above the contact point [m] (drawn over the road).
+pub const FORCE_ARROW_LIFT_M: f64 = 0.02;
+
+/// A tire's force in the road plane, world axes [N]: its longitudinal and lateral forces
+/// (`tire_fx_n` along the wheel heading, `tire_fy_n` to its left) turned by the car's yaw and
+/// the wheel's steer angle. The vertical load stays in the signals: drawn, it would hide inside
+/// the wheel.
+pub fn ground_force_in_world(
+    record: &airride_sim::StepRecord,
+    corner: airride_sim::Corner,
+) -> [f64; 3] {
+    let c = &record.corners[corner];
+    let (s, co) = (record.yaw_rad + c.steer_rad).sin_cos();
+    [
+        c.tire_fx_n * co - c.tire_fy_n * s,
+        c.tire_fx_n * s + c.tire_fy_n * co,
+        0.0,
+    ]
+}
+
+/// Where a tire's force arrow starts: the contact point, lifted over the road [m].
+pub fn force_arrow_origin(
+    record: &airride_sim::StepRecord,
+    corner: airride_sim::Corner,
+) -> [f64; 3] {
+    let p = record.corners[corner].contact_point_m;
+    [p[0], p[1], p[2] + FORCE_ARROW_LIFT_M]
+}
+
+/// Colour of a link visual without a URDF colour.
+const DEFAULT_LINK_COLOR: [u8; 4] = [150, 150, 155, 255];
+
+fn to_srgb(rgba: [f64; 4]) -> [u8; 4] {
+    rgba.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
+}
+
+impl Scene {
+    /// The scene of `model`'s run.
+    pub fn new(model: &RunModel) -> Self {
+        let links = model
+            .vehicle
+            .articulation
+            .links
+            .iter()
+            .map(|link| SceneLink {
+                name: link.name.clone(),
+                visuals: link
+                    .visuals
+                    .iter()
+                    .map(|v| LinkVisual {
+                        link_from_visual: v.link_from_visual,
+                        geometry: resolve_mesh(&v.geometry, &model.vehicle.articulation.path),
+                        color: v.rgba.map_or(DEFAULT_LINK_COLOR, to_srgb),
+                    })
+                    .collect(),
+            })
+            .collect();
+        let travel_m = model.initial.speed_mps * model.duration_secs;
+        let path = model
+            .path
+            .as_ref()
+            .map(|p| sample_path(p, travel_m, &model.road))
+            .unwrap_or_default();
+        let (cones, gate_lines) = gate_geometry(&model.gates, &model.road);
+        let road = profile_mesh(&model.road).into_iter().collect();
+        Self {
+            links,
+            road,
+            path,
+            cones,
+            gate_lines,
+        }
+    }
+}
+
+/// A mesh's file name resolved against the URDF's folder (`package://` and `file://` prefixes
+/// dropped); other shapes unchanged.
+fn resolve_mesh(geometry: &Geometry, urdf_path: &std::path::Path) -> Geometry {
+    match geometry {
+        Geometry::Mesh { filename, scale } => {
+            let name = filename
+                .strip_prefix("package://")
+                .or_else(|| filename.strip_prefix("file://"))
+                .unwrap_or(filename);
+            let dir = urdf_path.parent().unwrap_or(std::path::Path::new(""));
+            Geometry::Mesh {
+                filename: dir.join(name).display().to_string(),
+                scale: *scale,
+            }
+        }
+        other => other.clone(),
+    }
+}
+
+/// Lays the ground checkerboard in square blocks where the car goes: the blocks around a point
+/// are handed out once, so a recorder logs each block the first time the car (or the path, or
+/// a gate) comes near it. An open-loop maneuver's course is not known before the run; this
+/// covers it whatever it is, live or in a file.
+#[derive(Debug, Clone)]
+pub struct GroundTiler {
+    height_m: f64,
+    laid: std::collections::BTreeSet<(i64, i64)>,
+}
+
+impl GroundTiler {
+    /// The ground of `road`: its plane, or just under the lowest point of its patch.
+    pub fn new(road: &Road) -> Self {
+        let height_m = match road {
+            Road::Flat(flat) => flat.plane_height_m(),
+            _ => road.grid().map_or(0.0, |g| g.height_range_m().0) - GROUND_DROP_M,
+        };
+        Self {
+            height_m,
+            laid: std::collections::BTreeSet::new(),
+        }
+    }
+
+    /// Side of a block [m].
+    pub const BLOCK_M: f64 = GROUND_TILE_M * GROUND_BLOCK_TILES as f64;
+
+    /// The blocks not laid yet within one block of `(x, y)`, with their ids (`i_j`), laid now.
+    pub fn reach(&mut self, x: f64, y: f64) -> Vec<(String, SurfaceMesh)> {
+        if !(x.is_finite() && y.is_finite()) {
+            return Vec::new();
+        }
+        let (bi, bj) = (
+            (x / Self::BLOCK_M).floor() as i64,
+            (y / Self::BLOCK_M).floor() as i64,
+        );
+        let mut new = Vec::new();
+        for i in bi - 1..=bi + 1 {
+            for j in bj - 1..=bj + 1 {
+                if self.laid.insert((i, j)) {
+                    new.push((format!("{i}_{j}"), self.block(i, j)));
+                }
+            }
+        }
+        new
+    }
+
+    /// Every block near the start, the path and the gates of `scene`, and near `start_xy_m`.
+    pub fn reach_scene(
+        &mut self,
+        scene: &Scene,
+        start_xy_m: [f64; 2],
+    ) -> Vec<(String, SurfaceMesh)> {
+        let mut new = self.reach(start_xy_m[0], start_xy_m[1]);
+        for p in scene.path.iter().chain(&scene.cones) {
+            new.extend(self.reach(p[0], p[1]));
+        }
+        new
+    }
+
+    /// Number of blocks laid so far.
+    pub fn blocks(&self) -> usize {
+        self.laid.len()
+    }
+
+    fn block(&self, i: i64, j: i64) -> SurfaceMesh {
+        let z = self.height_m;
+        let mut mesh = SurfaceMesh {
+            name: "ground",
+            ..SurfaceMesh::default()
+        };
+        let n = GROUND_BLOCK_TILES as i64;
+        for ti in i * n..(i + 1) * n {
+            for tj in j * n..(j + 1) * n {
+                let color = if (ti + tj).rem_euclid(2) == 0 {
+                    [88, 90, 94, 255]
+                } else {
+                    [112, 114, 118, 255]
+                };
+                let (x0, y0) = (ti as f64 * GROUND_TILE_M, tj as f64 * GROUND_TILE_M);
+                let (x1, y1) = (x0 + GROUND_TILE_M, y0 + GROUND_TILE_M);
+                let a = mesh.push_vertex([x0, y0, z], color);
+                let b = mesh.push_vertex([x1, y0, z], color);
+                let c = mesh.push_vertex([x1, y1, z], color);
+                let d = mesh.push_vertex([x0, y1, z], color);
+                mesh.triangles.push([a, b, c]);
+                mesh.triangles.push([a, c, d]);
+            }
+        }
+        mesh
+    }
+}
+
+/// The sampled patch of an obstacle or random road, shaded by height (decimated to at most
+/// [`MAX_PROFILE_COLUMNS`] × [`MAX_PROFILE_ROWS`] vertices).
+fn profile_mesh(road: &Road) -> Option<SurfaceMesh> {
+    let grid = road.grid()?;
+    let (lo, hi) = grid.height_range_m();
+    let span = (hi - lo).max(1e-6);
+    let step_j = grid.columns().div_ceil(MAX_PROFILE_COLUMNS).max(1);
+    let step_k = grid.rows().div_ceil(MAX_PROFILE_ROWS).max(1);
+    let columns: Vec<usize> = (0..grid.columns())
+        .step_by(step_j)
+        .chain(std::iter::once(grid.columns() - 1))
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    let rows: Vec<usize> = (0..grid.rows())
+        .step_by(step_k)
+        .chain(std::iter::once(grid.rows() - 1))
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    let mut mesh = SurfaceMesh {
+        name: "profile",
+        ..SurfaceMesh::default()
+    };
+    for &j in &columns {
+        for &k in &rows {
+            let z = grid.sample_m(j, k).unwrap_or(lo);
+            // Low points dark blue-grey, high points light warm grey.
+            let t = ((z - lo) / span).clamp(0.0, 1.0);
+            let color = [
+                (70.0 + 140.0 * t) as u8,
+                (78.0 + 120.0 * t) as u8,
+                (96.0 + 80.0 * t) as u8,
+                255,
+            ];
+            mesh.push_vertex([grid.column_x_m(j), grid.row_y_m(k), z], color);
+        }
+    }
+    let n_rows = rows.len() as u32;
+    for a in 0..columns.len() as u32 - 1 {
+        for b in 0..n_rows - 1 {
+            let v00 = a * n_rows + b;
+            let v10 = (a + 1) * n_rows + b;
+            let v11 = v10 + 1;
+            let v01 = v00 + 1;
+            mesh.triangles.push([v00, v10, v11]);
+            mesh.triangles.push([v00, v11, v01]);
+        }
+    }
+    Some(mesh)
+}
+
+fn on_road(road: &Road, x: f64, y: f64) -> [f64; 3] {
+    [x, y, road.height_m(x, y).unwrap_or(0.0) + LINE_LIFT_M]
+}
+
+/// The path from its start over one lap or the distance the run can cover (plus a margin).
+fn sample_path(path: &Path, travel_m: f64, road: &Road) -> Vec<[f64; 3]> {
+    let length_m = path.length_m().min(travel_m + PATH_MARGIN_M);
+    if !(length_m > 0.0) {
+        return Vec::new();
+    }
+    let n = (length_m / PATH_SAMPLE_M).ceil().min(20_000.0) as usize;
+    (0..=n)
+        .map(|i| {
+            let [x, y] = path.point_at(length_m * i as f64 / n as f64);
+            on_road(road, x, y)
+        })
+        .collect()
+}
+
+/// Cones along both lane lines of every gate, and the lane lines.
+fn gate_geometry(gates: &[Gate], road: &Road) -> (Vec<[f64; 3]>, Vec<Vec<[f64; 3]>>) {
+    let mut cones = Vec::new();
+    let mut lines = Vec::new();
+    for gate in gates {
+        let length = (gate.exit_x_m - gate.entry_x_m).abs();
+        let n = ((length / CONE_SPACING_M).ceil() as usize).max(1);
+        for y in [gate.left_y_m, gate.right_y_m] {
+            let mut line = Vec::with_capacity(n + 1);
+            for i in 0..=n {
+                let x = gate.entry_x_m + (gate.exit_x_m - gate.entry_x_m) * i as f64 / n as f64;
+                let p = on_road(road, x, y);
+                cones.push(p);
+                line.push(p);
+            }
+            lines.push(line);
+        }
+    }
+    (cones, lines)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ground_blocks_are_laid_once_around_the_car() {
+        let road: Road = airride_road::RoadDesc::Flat(airride_road::FlatRoadDesc::default())
+            .build()
+            .unwrap();
+        let mut tiler = GroundTiler::new(&road);
+        let first = tiler.reach(1.0, 1.0);
+        assert_eq!(first.len(), 9);
+        // Each block: 8 × 8 tiles of two triangles, covering its 40 m square at z = 0.
+        let (_, mesh) = &first[0];
+        assert_eq!(mesh.triangles.len(), 2 * 64);
+        assert!(mesh.vertices_m.iter().all(|v| v[2] == 0.0));
+        let xs: Vec<f64> = mesh.vertices_m.iter().map(|v| v[0]).collect();
+        let span = xs.iter().cloned().fold(f64::MIN, f64::max)
+            - xs.iter().cloned().fold(f64::MAX, f64::min);
+        assert_eq!(span, GroundTiler::BLOCK_M);
+        // Moving within the same block lays nothing; one block on lays the next column of three.
+        assert!(tiler.reach(30.0, 20.0).is_empty());
+        assert_eq!(tiler.reach(45.0, 1.0).len(), 3);
+        assert_eq!(tiler.blocks(), 12);
+        assert!(tiler.reach(f64::NAN, 0.0).is_empty());
+    }
+
+    #[test]
+    fn to_srgb_rounds_and_clamps() {
+        assert_eq!(to_srgb([0.0, 0.5, 1.0, 2.0]), [0, 128, 255, 255]);
+    }
+}
