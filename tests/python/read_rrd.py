@@ -23,16 +23,19 @@ def main(path: str) -> None:
     store = reader.stream().collect()
 
     temporal = store.reader(index="sim_time").to_arrow_table()
+    static = store.reader(index=None).to_arrow_table()
+    static_columns = set(static.column_names)
+    # Samples per entity on the timeline; static components (repeated on every row of the
+    # timeline view) do not count.
     counts: dict[str, int] = {}
     for name in temporal.column_names:
-        if name == "sim_time":
+        if name == "sim_time" or name in static_columns:
             continue
         entity = column_entity(name)
         valid = len(temporal[name]) - temporal[name].null_count
         counts[name] = valid
         counts.setdefault(entity, 0)
         counts[entity] = max(counts[entity], valid)
-    static = store.reader(index=None).to_arrow_table()
     static_entities = sorted({column_entity(n) for n in static.column_names})
 
     def series(entity: str, component: str = "Scalars:scalars") -> list:

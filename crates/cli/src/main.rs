@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use airride_cli::runner::{Outcome, Outputs, RunError};
 use airride_sim::indexes::RunIndexes;
-use airride_sim::{Corner, RunModel, RunSummary, SimError, Simulation, ValveMode};
+use airride_sim::{Corner, RunModel, RunSummary, SimError, ValveMode};
 use clap::{Parser, Subcommand, ValueEnum};
 
 #[derive(Parser, Debug)]
@@ -353,11 +353,8 @@ fn run(
 /// Runs `model` with `outputs`, with a progress bar on a terminal for runs over 10 s of
 /// simulated time.
 fn simulate(model: &Arc<RunModel>, outputs: &Outputs) -> Result<Outcome, RunError> {
-    let (_, total) = Simulation::new(Arc::clone(model))
-        .map_err(RunError::Sim)?
-        .progress();
     let bar = progress_bar(
-        total,
+        model.steps_total(),
         model.duration_secs > 10.0,
         "{bar:40} {percent:>3}% simulated {msg} ({eta} left)",
     );

@@ -73,7 +73,7 @@ fn python_env() -> Option<PathBuf> {
     }
     panic!(
         "the Python readers are not installed at {}: run scripts/setup-python-tests \
-         (scripts/test, the README's test command, does it first), or set \
+         (the README's test command does it first), or set \
          AIRRIDE_SKIP_PYTHON_READERS=1 to skip these checks",
         venv.display()
     );

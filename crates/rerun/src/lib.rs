@@ -330,6 +330,16 @@ impl RerunRecorder {
                 log_visual(rec, &format!("{path}/visual_{i}"), visual)?;
             }
         }
+        // The arrows' colours and radius never change: logged once, not with every pose.
+        rec.log_static(
+            "world/tire_forces",
+            &rerun::Arrows3D::update_fields()
+                .with_colors(
+                    CORNER_COLORS
+                        .map(|[r, g, b, a]| rerun::Color::from_unmultiplied_rgba(r, g, b, a)),
+                )
+                .with_radii([0.04]),
+        )?;
         let corner_names = Corner::ALL.map(|c| c.key());
         let corner_lines = rerun::SeriesLines::new()
             .with_names(corner_names)
@@ -483,12 +493,6 @@ impl RerunRecorder {
                 rerun::Arrows3D::update_fields()
                     .with_origins(b.arrow_origins.drain(..))
                     .with_vectors(b.arrow_vectors.drain(..))
-                    .with_colors(
-                        std::iter::repeat_n(CORNER_COLORS, n)
-                            .flatten()
-                            .map(|[r, g, b, a]| rerun::Color::from_unmultiplied_rgba(r, g, b, a)),
-                    )
-                    .with_radii(std::iter::repeat_n(0.04_f32, 4 * n))
                     .columns(std::iter::repeat_n(4, n))?,
             )?;
             b.pose_times_s.clear();

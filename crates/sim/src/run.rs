@@ -230,6 +230,11 @@ pub struct RunModel {
 }
 
 impl RunModel {
+    /// Number of steps in the whole run.
+    pub fn steps_total(&self) -> u64 {
+        (self.duration_secs / self.step_secs).round() as u64
+    }
+
     /// Reads, checks and compiles the scenario at `path` with `key=value` overrides.
     pub fn load(path: &Path, overrides: &[(String, String)]) -> Result<Self, SimError> {
         let loaded = ScenarioFile::load(path, overrides)?;

@@ -151,7 +151,7 @@ impl Simulation {
         let springs =
             PerCorner::from_fn(|c| vehicle.struts[c].spring.static_state(valve_open[c.index()]));
         let sensors = SensorState::new(vehicle, &kin, run.seed);
-        let steps_total = (run.duration_secs / run.step_secs).round() as u64;
+        let steps_total = run.steps_total();
         let driver = run.driver.initial_state();
         let mut sim = Self {
             cog_velocity_prev: kin.cog_velocity,
