@@ -1,6 +1,6 @@
 //! Scripted maneuvers on the whole car, asserting what physics predicts.
 //!
-//! Reference formulas (vehicle-data.md): four corners of stiffness k in series with the tire's
+//! Reference formulas (`docs/model/vehicle.md`, "Quasi-static roll, pitch and bounce"): four corners of stiffness k in series with the tire's
 //! radial stiffness k_t, k_e = k k_t/(k + k_t), roll axis at the ground (vertical sliders):
 //!   roll  φ/a_y = M H / (k_e T² − M g H)
 //!   pitch θ/a_x = M H / (k_e L² − M g H)
@@ -102,24 +102,24 @@ fn bounce_frequency_hz(records: &[StepRecord]) -> f64 {
 
 #[test]
 fn heave_release_bounces_at_the_air_spring_frequency() {
-    for (valves, hard, design_note_hz) in [("soft", false, 1.31), ("hard", true, 1.76)] {
+    for (valves, hard, reference_hz) in [("soft", false, 1.31), ("hard", true, 1.76)] {
         let path = parked(&format!("bounce-{valves}"), 4.0, valves, -0.25);
         let model = load(&path, &[]);
         let k_e = series(corner_stiffness(&model, hard), &model);
         let m = model.vehicle.sprung_mass_kg;
         let undamped = (4.0 * k_e / m).sqrt() / std::f64::consts::TAU;
         let f = bounce_frequency_hz(&run(model).expect("runs"));
-        // The design note quotes 1.31 Hz (soft) and 1.76 Hz (hard) with the 250 kN/m tire in
-        // series; damping (ζ ≈ 0.17 soft, 0.12 hard) lowers the observed frequency by ~1.5 %.
+        // `docs/model/vehicle.md` gives 1.31 Hz (soft) and 1.76 Hz (hard) with the 250 kN/m
+        // tire in series; damping (ζ ≈ 0.17 soft, 0.12 hard) lowers the observed frequency by ~1.5 %.
         assert_rel(
             undamped,
-            design_note_hz,
+            reference_hz,
             0.01,
-            &format!("{valves}: formula vs design note"),
+            &format!("{valves}: formula vs docs/model/vehicle.md"),
         );
         assert_rel(
             f,
-            design_note_hz,
+            reference_hz,
             0.10,
             &format!("{valves}: bounce frequency [Hz]"),
         );
@@ -200,7 +200,7 @@ fn steady_cornering_rolls_as_the_quasi_static_formula_predicts() {
     );
     let expect_soft = quasi_static(&model, false, track);
     let expect_hard = quasi_static(&model, true, track);
-    // vehicle-data.md: ≈ 0.85 and ≈ 0.44 deg per m/s².
+    // `docs/model/vehicle.md`: ≈ 0.85 and ≈ 0.44 deg per m/s².
     assert_rel(
         expect_soft.to_degrees(),
         0.85,
@@ -234,7 +234,7 @@ fn steady_braking_pitches_as_the_quasi_static_formula_predicts() {
     );
     let expect_soft = quasi_static(&model, false, wheelbase);
     let expect_hard = quasi_static(&model, true, wheelbase);
-    // vehicle-data.md: ≈ 0.18 and ≈ 0.10 deg per m/s².
+    // `docs/model/vehicle.md`: ≈ 0.18 and ≈ 0.10 deg per m/s².
     assert_rel(
         expect_soft.to_degrees(),
         0.18,

@@ -2,7 +2,7 @@
 <!-- The airride sedan: a 2100 kg sprung body on four air-sprung corners.
      Frames: ISO 8855 (x forward, y left, z up). The chassis link frame is at the sprung
      centre of gravity, 0.56 m above the ground at design ride height; wheelbase 3.3 m, track
-     1.6 m, CoG mid-wheelbase (vehicle-data.md). Suspension joints are prismatic along the
+     1.6 m, CoG mid-wheelbase (docs/model/vehicle.md). Suspension joints are prismatic along the
      chassis z axis, their coordinate is the stroke (positive in compression, zero at design
      ride height, limits = travel +-80 mm). Front carriers carry steering knuckles (revolute
      about z); every wheel spins on a continuous joint about its y axis. Unsprung mass 50 kg

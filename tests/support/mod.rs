@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use airride_sim::{Corner, RunModel, SimError, Simulation, StepRecord};
+use airride_sim::stream::{self, Flow, StreamError};
+use airride_sim::{Corner, RunModel, SimError, StepRecord};
 
 /// The repository root.
 pub fn root() -> &'static Path {
@@ -42,11 +43,15 @@ pub fn load(path: &Path, overrides: &[(&str, &str)]) -> RunModel {
 
 /// Runs a model to its end and returns every step's record.
 pub fn run(model: RunModel) -> Result<Vec<StepRecord>, SimError> {
-    let mut sim = Simulation::new(Arc::new(model))?;
     let mut records = Vec::new();
-    while !sim.is_finished() {
-        records.push(*sim.step()?);
-    }
+    stream::run(&Arc::new(model), |_, r, _| {
+        records.push(*r);
+        Ok::<_, std::convert::Infallible>(Flow::Continue(()))
+    })
+    .map_err(|e| match e {
+        StreamError::Sim(e) => e,
+        StreamError::Observer(never) => match never {},
+    })?;
     Ok(records)
 }
 

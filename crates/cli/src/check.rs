@@ -1,9 +1,13 @@
-//! `airride check`: every problem in vehicle and scenario files, not only the first.
+//! `airride check`: every problem in scenario, vehicle and URDF files, not only the first.
 
 use std::path::Path;
 
+use airride_sim::articulation::Articulation;
 use airride_sim::{RunModel, VehicleModel};
-use airride_spec::{ScenarioFile, SpecError, VehicleFile, read_table};
+use airride_spec::{
+    LoadedScenario, LoadedVehicle, MAX_FILE_BYTES, ScenarioFile, TomlTable, VehicleFile,
+    parse_table, read_text, resolve,
+};
 
 /// What a file is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -12,56 +16,115 @@ pub enum FileKind {
     Scenario,
     /// A vehicle (it names a `urdf`).
     Vehicle,
+    /// A URDF (`.urdf`, or XML content).
+    Urdf,
 }
 
-/// Checks one file and returns its kind and every problem found: parse errors first; then every
-/// field rule of the file; then, if those pass, the compile step (URDF, physics parameters,
-/// controller), which stops at its first problem.
+impl FileKind {
+    /// The word `check` prints.
+    pub fn name(self) -> &'static str {
+        match self {
+            FileKind::Scenario => "scenario",
+            FileKind::Vehicle => "vehicle",
+            FileKind::Urdf => "urdf",
+        }
+    }
+}
+
+/// Checks one file and returns its kind and every problem found. A TOML file: its parse
+/// error; or every type problem (unknown fields, wrong types, bad variants); or, when it types,
+/// every field rule; then, when those pass, every problem of the compile step
+/// ([`VehicleModel::problems`], [`RunModel::problems`]: the URDF, the physics parameters, the
+/// road, the driver, every valve mode's controller). A scenario's vehicle file is checked with
+/// it. A URDF (`.urdf`, or text starting with `<`): its size, XML depth, structure and mass
+/// properties, and its meshes.
 pub fn check_file(path: &Path) -> (Option<FileKind>, Vec<String>) {
-    let table = match read_table(path) {
+    let text = match read_text(path, MAX_FILE_BYTES) {
         Ok(t) => t,
         Err(e) => return (None, vec![e.to_string()]),
     };
-    let kind = if table.contains_key("vehicle") {
-        FileKind::Scenario
+    let is_urdf = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+        || text
+            .trim_start_matches('\u{feff}')
+            .trim_start()
+            .starts_with('<');
+    if is_urdf {
+        let problems = match Articulation::load(path) {
+            Ok(_) => Vec::new(),
+            Err(e) => vec![e.to_string()],
+        };
+        return (Some(FileKind::Urdf), problems);
+    }
+    let table = match parse_table(path, &text) {
+        Ok(t) => t,
+        Err(e) => return (None, vec![e.to_string()]),
+    };
+    if table.contains_key("vehicle") {
+        (Some(FileKind::Scenario), check_scenario(path, &table))
     } else if table.contains_key("urdf") {
-        FileKind::Vehicle
+        let messages = match check_vehicle(path, &table) {
+            Ok(_) => Vec::new(),
+            Err(messages) => messages,
+        };
+        (Some(FileKind::Vehicle), messages)
     } else {
-        return (
+        (
             None,
             vec![format!(
                 "{}: neither a scenario (no `vehicle` field) nor a vehicle file (no `urdf` field)",
                 path.display()
             )],
-        );
-    };
-    let problems: Vec<SpecError> = match kind {
-        FileKind::Scenario => match table.clone().try_into::<ScenarioFile>() {
-            Ok(file) => file.check(path),
-            Err(e) => vec![SpecError::Parse {
-                path: path.to_owned(),
-                message: e.to_string().trim_end().to_owned(),
-            }],
-        },
-        FileKind::Vehicle => match table.clone().try_into::<VehicleFile>() {
-            Ok(file) => file.check(path),
-            Err(e) => vec![SpecError::Parse {
-                path: path.to_owned(),
-                message: e.to_string().trim_end().to_owned(),
-            }],
-        },
-    };
-    let mut messages: Vec<String> = problems.iter().map(ToString::to_string).collect();
-    if messages.is_empty() {
-        let compiled = match kind {
-            FileKind::Scenario => RunModel::load(path, &[]).map(|_| ()),
-            FileKind::Vehicle => VehicleFile::load(path, &[])
-                .map_err(airride_sim::SimError::from)
-                .and_then(|v| VehicleModel::compile(&v).map(|_| ())),
-        };
-        if let Err(e) = compiled {
-            messages.push(e.to_string());
-        }
+        )
     }
-    (Some(kind), messages)
+}
+
+fn messages(problems: impl IntoIterator<Item = impl ToString>) -> Vec<String> {
+    problems.into_iter().map(|p| p.to_string()).collect()
+}
+
+/// The vehicle file's problems, or the loaded vehicle when it has none.
+fn check_vehicle(path: &Path, table: &TomlTable) -> Result<LoadedVehicle, Vec<String>> {
+    let (file, problems) = VehicleFile::check_table(path, table);
+    let file = match file {
+        Some(file) if problems.is_empty() => file,
+        _ => return Err(messages(problems)),
+    };
+    let loaded = LoadedVehicle {
+        path: path.to_owned(),
+        urdf_path: resolve(path, &file.urdf),
+        file,
+    };
+    let problems = VehicleModel::problems(&loaded);
+    if problems.is_empty() {
+        Ok(loaded)
+    } else {
+        Err(messages(problems))
+    }
+}
+
+fn check_scenario(path: &Path, table: &TomlTable) -> Vec<String> {
+    let (file, problems) = ScenarioFile::check_table(path, table);
+    let file = match file {
+        Some(file) if problems.is_empty() => file,
+        _ => return messages(problems),
+    };
+    let vehicle_path = resolve(path, &file.vehicle);
+    let vehicle_table = match read_text(&vehicle_path, MAX_FILE_BYTES)
+        .and_then(|text| parse_table(&vehicle_path, &text))
+    {
+        Ok(t) => t,
+        Err(e) => return vec![e.to_string()],
+    };
+    let vehicle = match check_vehicle(&vehicle_path, &vehicle_table) {
+        Ok(v) => v,
+        Err(messages) => return messages,
+    };
+    let loaded = LoadedScenario {
+        path: path.to_owned(),
+        file,
+        vehicle,
+    };
+    messages(RunModel::problems(&loaded))
 }

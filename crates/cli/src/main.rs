@@ -62,6 +62,9 @@ enum Command {
         /// Print the summary and indexes as one JSON object instead of text.
         #[arg(long)]
         json: bool,
+        /// Lift a physical sanity limit for a study (repeatable), as `limits.allow` does.
+        #[arg(long = "allow", value_enum, value_name = "LIMIT")]
+        allow: Vec<Allow>,
     },
     /// Run every combination of scenarios, valve modes and swept parameters on N threads.
     #[command(
@@ -104,6 +107,9 @@ enum Command {
         /// Pose rate of the recordings' 3D car (default: every recorded step).
         #[arg(long, value_name = "HZ")]
         pose_rate_hz: Option<f64>,
+        /// Lift a physical sanity limit in every run (repeatable), as `limits.allow` does.
+        #[arg(long = "allow", value_enum, value_name = "LIMIT")]
+        allow: Vec<Allow>,
     },
     /// Join the outputs of sharded batches into one summary (the unsharded batch's).
     #[command(
@@ -176,6 +182,39 @@ enum Valves {
     Multichamber,
 }
 
+/// A physical sanity limit `--allow` lifts.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Allow {
+    /// |roll| and |pitch| (`limits.max_roll_deg`, `limits.max_pitch_deg`).
+    Rollover,
+    /// Tire surface speed against road speed (`limits.wheel_spin_*`).
+    WheelSpin,
+    /// The body's acceleration (`limits.max_body_accel_g`).
+    Acceleration,
+    /// |x|, |y|, |z| of the car (`limits.max_position_m`).
+    Position,
+}
+
+/// `overrides` followed by the ones that lift each `allow`ed limit (set to `inf`, so a
+/// scenario's own `limits.allow` list is kept).
+fn with_allowed(mut overrides: Vec<String>, allow: &[Allow]) -> Vec<String> {
+    use airride_spec::LimitName;
+    for a in allow {
+        let name = match a {
+            Allow::Rollover => LimitName::Rollover,
+            Allow::WheelSpin => LimitName::WheelSpin,
+            Allow::Acceleration => LimitName::Acceleration,
+            Allow::Position => LimitName::Position,
+        };
+        overrides.extend(
+            name.lifting_overrides()
+                .iter()
+                .map(|(k, v)| format!("{k}={v}")),
+        );
+    }
+    overrides
+}
+
 impl From<Valves> for ValveMode {
     fn from(v: Valves) -> Self {
         match v {
@@ -188,9 +227,30 @@ impl From<Valves> for ValveMode {
     }
 }
 
-/// Exit codes: 0 success, 1 the run failed (diverged, output not written), 2 bad input.
+/// Exit codes: 0 success, 1 the run failed (diverged, output not written), 2 bad input,
+/// 128 + the signal's number when SIGINT (130), SIGTERM (143) or SIGHUP (129) stopped it.
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // SIGINT, SIGTERM and SIGHUP stop a run at its next step and remove its partial outputs.
+    if matches!(
+        cli.command,
+        Command::Run { .. }
+            | Command::Batch { .. }
+            | Command::Compare { .. }
+            | Command::Report { .. }
+    ) {
+        if let Err(e) = airride_cli::interrupt::install() {
+            eprintln!("error: cannot install the signal handlers: {e}");
+            return ExitCode::from(1);
+        }
+        // Their loops do not poll the flag: the signal ends them at once, with the same code.
+        if matches!(
+            cli.command,
+            Command::Compare { .. } | Command::Report { .. }
+        ) {
+            airride_cli::interrupt::exit_when_requested();
+        }
+    }
     match cli.command {
         Command::Run {
             scenario,
@@ -202,7 +262,9 @@ fn main() -> ExitCode {
             pose_rate_hz,
             overrides,
             json,
+            allow,
         } => {
+            let overrides = with_allowed(overrides, &allow);
             let connect = match connect
                 .map(|a| airride_cli::runner::connect_url(Some(&a)))
                 .transpose()
@@ -233,11 +295,12 @@ fn main() -> ExitCode {
             rrd_dir,
             mcap_dir,
             pose_rate_hz,
+            allow,
         } => batch(BatchRequest {
             scenarios,
             valves,
             sweeps,
-            overrides,
+            overrides: with_allowed(overrides, &allow),
             jobs,
             shard,
             out,
@@ -303,9 +366,22 @@ fn run(
         };
     }
     outputs.csv = outputs.csv.or_else(|| model.csv_path.clone());
+    // The outputs, checked before the run: none is a directory, an input or another output.
+    let vehicle = airride_cli::outputs::vehicle_file(&scenario, &overrides);
+    let inputs = airride_cli::outputs::run_inputs(&model, vehicle.as_deref());
+    if let Err(e) = outputs.validate(&inputs) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    // An output on standard output (`-`) owns it: the summary is then not printed there.
+    let to_stdout = outputs.uses_stdout();
+    if to_stdout && json {
+        eprintln!("error: --json prints to standard output, which an output (-) also writes");
+        return ExitCode::from(2);
+    }
     let model = Arc::new(model);
     let started = Instant::now();
-    match simulate(&model, &outputs) {
+    match simulate(&model, &outputs, &inputs) {
         Ok(Outcome {
             summary, indexes, ..
         }) if json => {
@@ -321,6 +397,21 @@ fn run(
                 }
             }
         }
+        Ok(outcome) if to_stdout => {
+            let written: Vec<String> = outcome
+                .written
+                .iter()
+                .map(|p| airride_cli::runner::display_output(p))
+                .collect();
+            eprintln!(
+                "{} ({} valves, {:.1} s): wrote {}",
+                model.name,
+                model.valves.name(),
+                outcome.summary.duration_secs,
+                written.join(", ")
+            );
+            ExitCode::SUCCESS
+        }
         Ok(outcome) => {
             print_summary(
                 &model,
@@ -334,7 +425,11 @@ fn run(
             print_indexes(&outcome.indexes);
             ExitCode::SUCCESS
         }
-        Err(e @ RunError::Option(_)) => {
+        Err(RunError::Interrupted(signal)) => {
+            eprintln!("error: {}", RunError::Interrupted(signal));
+            ExitCode::from(airride_cli::interrupt::exit_code(signal))
+        }
+        Err(e) if e.is_bad_input() => {
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
@@ -352,13 +447,17 @@ fn run(
 
 /// Runs `model` with `outputs`, with a progress bar on a terminal for runs over 10 s of
 /// simulated time.
-fn simulate(model: &Arc<RunModel>, outputs: &Outputs) -> Result<Outcome, RunError> {
+fn simulate(
+    model: &Arc<RunModel>,
+    outputs: &Outputs,
+    inputs: &[airride_cli::outputs::Input],
+) -> Result<Outcome, RunError> {
     let bar = progress_bar(
         model.steps_total(),
         model.duration_secs > 10.0,
         "{bar:40} {percent:>3}% simulated {msg} ({eta} left)",
     );
-    let outcome = airride_cli::runner::simulate(model, outputs, |step, time_s| {
+    let outcome = airride_cli::runner::simulate_checked(model, outputs, inputs, |step, time_s| {
         bar.set_position(step);
         bar.set_message(format!("{time_s:.1} s"));
     });
@@ -482,7 +581,13 @@ fn batch(request: BatchRequest) -> ExitCode {
         }
     };
     let modes: Vec<ValveMode> = valves.into_iter().map(ValveMode::from).collect();
-    let combos = batch::shard(batch::combinations(&scenarios, &modes, &sweeps), shard);
+    let all = batch::combinations(&scenarios, &modes, &sweeps);
+    let combos = batch::shard(all.clone(), shard);
+    // Every output of every run, checked before the first run starts.
+    if let Err(e) = batch::check_outputs(&combos, &overrides, &out, &recording) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     let jobs = jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
         .max(1);
@@ -496,19 +601,37 @@ fn batch(request: BatchRequest) -> ExitCode {
     let progress = |done: usize| bar.set_position(done as u64);
     let rows = batch::run_all(&combos, &overrides, jobs, &out, &recording, &progress);
     bar.finish_and_clear();
-    if let Err(e) = batch::write_summary(&out, &rows) {
-        eprintln!("error: {}: {e}", out.display());
+    let interrupted = airride_cli::interrupt::requested();
+    let info = batch::BatchInfo::new(&all, &overrides, shard, &rows, interrupted);
+    if let Err(e) = batch::write_summary(&out, &rows, &info) {
+        eprintln!("error: {e}");
         return ExitCode::from(1);
     }
-    let failed: Vec<_> = rows.iter().filter(|r| r.status != "ok").collect();
+    let failed: Vec<_> = rows
+        .iter()
+        .filter(|r| r.status != "ok" && r.status != batch::STATUS_INTERRUPTED)
+        .collect();
+    let finished = rows
+        .iter()
+        .filter(|r| r.status != batch::STATUS_INTERRUPTED)
+        .count();
     println!(
-        "{} runs on {jobs} threads in {:.1} s; summary in {}/summary.{{csv,json,md}}",
+        "{finished} of {} runs on {jobs} threads in {:.1} s; summary in {}/summary.{{csv,json,md}}",
         rows.len(),
         started.elapsed().as_secs_f64(),
         out.display()
     );
     for r in &failed {
         eprintln!("error: run {} ({}): {}", r.index, r.id, r.error);
+    }
+    if let Some(signal) = interrupted {
+        eprintln!(
+            "error: interrupted by {}: {finished} of {} runs finished and kept; the summary is \
+             marked incomplete",
+            airride_cli::interrupt::name(signal),
+            rows.len()
+        );
+        return ExitCode::from(airride_cli::interrupt::exit_code(signal));
     }
     if failed.is_empty() {
         ExitCode::SUCCESS
@@ -518,37 +641,28 @@ fn batch(request: BatchRequest) -> ExitCode {
 }
 
 fn merge(dirs: Vec<PathBuf>, out: PathBuf) -> ExitCode {
-    let rows = match airride_cli::batch::merge(&dirs) {
-        Ok(r) => r,
-        Err(e) => {
+    use airride_cli::batch::MergeError;
+    let merged = match airride_cli::batch::merge_into(&dirs, &out) {
+        Ok(m) => m,
+        Err(e @ MergeError::Refused(_)) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
         }
-    };
-    let copy_runs = || -> std::io::Result<()> {
-        std::fs::create_dir_all(out.join("runs"))?;
-        for dir in &dirs {
-            let runs = dir.join("runs");
-            if runs.is_dir() {
-                for entry in std::fs::read_dir(&runs)? {
-                    let entry = entry?;
-                    std::fs::copy(entry.path(), out.join("runs").join(entry.file_name()))?;
-                }
-            }
+        Err(e @ MergeError::Io(_)) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
         }
-        airride_cli::batch::write_summary(&out, &rows)
     };
-    if let Err(e) = copy_runs() {
-        eprintln!("error: {}: {e}", out.display());
-        return ExitCode::from(1);
-    }
     println!(
         "merged {} runs from {} directories into {}",
-        rows.len(),
+        merged.rows.len(),
         dirs.len(),
         out.display()
     );
-    if rows.iter().any(|r| r.status != "ok") {
+    if !merged.info.complete {
+        eprintln!("error: a shard was interrupted: the merged summary is marked incomplete");
+    }
+    if merged.rows.iter().any(|r| r.status != "ok") {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
@@ -563,11 +677,24 @@ fn compare(scenario: PathBuf, out: PathBuf, overrides: Vec<String>) -> ExitCode 
             return ExitCode::from(2);
         }
     };
-    // A file that does not load is bad input (2); a run that fails is 1.
-    if let Err(e) = RunModel::load(&scenario, &overrides) {
-        eprintln!("error: {e}");
-        eprintln!("hint: `airride compare --help` shows the options");
-        return ExitCode::from(2);
+    // A file that does not load is bad input (2), and so is a controller parameter one of
+    // the modes cannot take; a run that fails is 1.
+    let model = match RunModel::load(&scenario, &overrides) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            eprintln!("hint: `airride compare --help` shows the options");
+            return ExitCode::from(2);
+        }
+    };
+    for mode in ValveMode::ALL {
+        if let Err(e) = model.with_valves(mode) {
+            eprintln!(
+                "error: {e} (compare runs every valve mode; this is --valves {})",
+                mode.name()
+            );
+            return ExitCode::from(2);
+        }
     }
     match airride_report::compare(&scenario, &overrides, &out) {
         Ok(done) => {
@@ -588,7 +715,12 @@ fn compare(scenario: PathBuf, out: PathBuf, overrides: Vec<String>) -> ExitCode 
 fn report(out: PathBuf, scenarios: PathBuf) -> ExitCode {
     for name in ["paper-braking.toml", "paper-chicane.toml"] {
         let path = scenarios.join(name);
-        if let Err(e) = RunModel::load(&path, &[]) {
+        let checked = RunModel::load(&path, &[]).and_then(|model| {
+            ValveMode::ALL
+                .into_iter()
+                .try_for_each(|mode| model.with_valves(mode).map(drop))
+        });
+        if let Err(e) = checked {
             eprintln!("error: {e}");
             eprintln!(
                 "hint: run from the repository root or pass --scenarios DIR (the directory holding {name})"
@@ -618,11 +750,7 @@ fn check(files: Vec<PathBuf>) -> ExitCode {
             println!(
                 "ok     {} ({})",
                 file.display(),
-                if kind == Some(airride_cli::check::FileKind::Vehicle) {
-                    "vehicle"
-                } else {
-                    "scenario"
-                }
+                kind.map_or("file", airride_cli::check::FileKind::name)
             );
         } else {
             bad += 1;

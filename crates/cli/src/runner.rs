@@ -1,15 +1,21 @@
 //! One run with its outputs: the simulation loop that `run` and `batch` share, feeding every
-//! requested recorder (CSV, Rerun file or viewer, MCAP) after each step. A run that fails
-//! leaves none of its files behind.
+//! requested recorder (CSV, Rerun file or viewer, MCAP) after each step.
+//!
+//! The outputs are checked before the first step ([`crate::outputs`]). At the end every
+//! recorder is completed into its temporary file first, and only then are they all moved into
+//! place ([`airride_record::commit_all`]): a run that fails, or that an interrupt stops (checked
+//! after every step, [`crate::interrupt`]), leaves none of its files behind, and a run that
+//! succeeds has them all.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use airride_mcap::McapRecorder;
-use airride_record::{CsvWriter, RecordError};
+use airride_record::{CsvWriter, RecordError, Staged};
 use airride_rerun::RerunRecorder;
-use airride_sim::indexes::{self, RunIndexes};
-use airride_sim::{RunModel, RunSummary, SimError, Simulation, StepRecord, Summarizer};
+use airride_sim::indexes::RunIndexes;
+use airride_sim::stream::{self, Flow, StreamError};
+use airride_sim::{RunModel, RunSummary, SimError, Simulation, StepRecord};
 
 /// What a run writes.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -34,6 +40,37 @@ impl Outputs {
             .flatten()
             .collect()
     }
+
+    /// The files, with the option that names each, for [`crate::outputs::check`].
+    pub fn checked(&self) -> Vec<crate::outputs::Output> {
+        use crate::outputs::Output;
+        let mut v = Vec::new();
+        if let Some(p) = &self.csv {
+            v.push(Output::any("--csv", p));
+        }
+        if let Some(p) = &self.rrd {
+            v.push(Output::file("--rrd", p));
+        }
+        if let Some(p) = &self.mcap {
+            v.push(Output::any("--mcap", p));
+        }
+        v
+    }
+
+    /// Whether an output is standard output (`-`): the binary then prints to stderr.
+    pub fn uses_stdout(&self) -> bool {
+        self.files().iter().any(|p| p.as_os_str() == "-")
+    }
+
+    /// Checks the outputs against each other and against the run's `inputs`, before the run.
+    ///
+    /// # Errors
+    /// [`RunError::Outputs`], naming the path(s) and the rule.
+    pub fn validate(&self, inputs: &[crate::outputs::Input]) -> Result<(), RunError> {
+        crate::outputs::check(&self.checked(), inputs)
+            .map(drop)
+            .map_err(RunError::Outputs)
+    }
 }
 
 /// Why a run produced no result.
@@ -45,6 +82,17 @@ pub enum RunError {
     Record(RecordError),
     /// An option is out of range.
     Option(String),
+    /// An output path breaks a rule (a directory, an input, another output): bad input.
+    Outputs(String),
+    /// A signal stopped the run (its number); no output was left.
+    Interrupted(i32),
+}
+
+impl RunError {
+    /// Whether the error is the user's input (exit 2) rather than a failed run (exit 1).
+    pub fn is_bad_input(&self) -> bool {
+        matches!(self, RunError::Option(_) | RunError::Outputs(_))
+    }
 }
 
 impl std::fmt::Display for RunError {
@@ -52,7 +100,12 @@ impl std::fmt::Display for RunError {
         match self {
             RunError::Sim(e) => e.fmt(f),
             RunError::Record(e) => e.fmt(f),
-            RunError::Option(e) => f.write_str(e),
+            RunError::Option(e) | RunError::Outputs(e) => f.write_str(e),
+            RunError::Interrupted(signal) => write!(
+                f,
+                "interrupted by {}; no output of this run was kept",
+                crate::interrupt::name(*signal)
+            ),
         }
     }
 }
@@ -167,50 +220,92 @@ impl Recorders {
         Ok(())
     }
 
-    fn finish(self) -> Result<Vec<PathBuf>, RunError> {
-        let mut written = Vec::new();
+    /// Completes every recorder into its temporary file; nothing is at its name yet. If one
+    /// fails, the ones staged before it and the ones after it are dropped: no file is left.
+    fn stage(self) -> Result<Vec<Staged>, RunError> {
+        let mut staged = Vec::new();
         if let Some(w) = self.csv {
-            written.push(w.finish()?);
+            staged.push(w.stage()?);
         }
         for r in self.rerun {
-            written.extend(r.finish()?);
+            staged.extend(r.stage()?);
         }
         if let Some(m) = self.mcap {
-            written.push(m.finish()?);
+            staged.push(m.stage()?);
         }
-        Ok(written)
+        Ok(staged)
     }
 }
 
-/// Runs `model` to its end, writing `outputs`. `progress(step, time_s)` is called every 200
-/// steps.
+/// Runs `model` to its end, writing `outputs`, in memory that does not grow with the run's
+/// length: each step's record goes to the recorders and the index accumulators and is then
+/// dropped. `progress(step, time_s)` is called every 200 steps.
+///
+/// The outputs are checked first against the run's inputs as the model knows them (the
+/// scenario, the vehicle file it names without overrides, the URDF, the meshes); see
+/// [`simulate_checked`] to give the inputs exactly.
 pub fn simulate(
     model: &Arc<RunModel>,
     outputs: &Outputs,
+    progress: impl FnMut(u64, f64),
+) -> Result<Outcome, RunError> {
+    let vehicle = crate::outputs::vehicle_file(&model.scenario_path, &[]);
+    let inputs = crate::outputs::run_inputs(model, vehicle.as_deref());
+    simulate_checked(model, outputs, &inputs, progress)
+}
+
+/// [`simulate`] with the run's inputs given (for the outputs check).
+///
+/// # Errors
+/// [`RunError::Outputs`] before the run for an output that breaks a rule; the simulation's or a
+/// recorder's error; [`RunError::Interrupted`] when a signal stopped it. In every case no
+/// output of the run is left (a device, pipe or standard output keeps what was written to it).
+pub fn simulate_checked(
+    model: &Arc<RunModel>,
+    outputs: &Outputs,
+    inputs: &[crate::outputs::Input],
     mut progress: impl FnMut(u64, f64),
 ) -> Result<Outcome, RunError> {
-    let mut sim = Simulation::new(Arc::clone(model)).map_err(RunError::Sim)?;
+    outputs.validate(inputs)?;
+    if let Some(signal) = crate::interrupt::requested() {
+        return Err(RunError::Interrupted(signal));
+    }
     let mut recorders = Recorders::open(model, outputs)?;
-    let mut summary = Summarizer::new(model.duration_secs);
-    let (_, total) = sim.progress();
-    let mut records: Vec<StepRecord> = Vec::with_capacity(total as usize);
-    let mut step = 0_u64;
-    while !sim.is_finished() {
-        let record = *sim.step().map_err(RunError::Sim)?;
-        step += 1;
+    let streamed = stream::run(model, |step, record, sim| {
         if step.is_multiple_of(200) {
             progress(step, record.time_s);
         }
-        summary.add(&record);
-        records.push(record);
-        recorders.step(step, &record, &sim)?;
+        recorders.step(step, record, sim)?;
+        if crate::interrupt::requested().is_some() {
+            return Ok(Flow::Break(()));
+        }
+        Ok::<_, RunError>(Flow::Continue(()))
+    })
+    .map_err(|e| match e {
+        StreamError::Sim(e) => RunError::Sim(e),
+        StreamError::Observer(e) => e,
+    })?;
+    let staged = recorders.stage()?;
+    // An interrupt during the run (or while the recorders were completed): drop everything.
+    if let Some(signal) = crate::interrupt::requested() {
+        return Err(RunError::Interrupted(signal));
     }
-    let written = recorders.finish()?;
+    debug_assert!(!streamed.stopped_early);
+    let written = airride_record::commit_all(staged)?;
     Ok(Outcome {
-        summary: summary.finish(),
-        indexes: indexes::compute(&records, model.step_secs),
+        summary: streamed.summary,
+        indexes: streamed.indexes,
         written,
     })
+}
+
+/// The path a run's output names, for messages (`-` is standard output).
+pub fn display_output(path: &Path) -> String {
+    if path.as_os_str() == "-" {
+        "standard output".to_owned()
+    } else {
+        path.display().to_string()
+    }
 }
 
 #[cfg(test)]

@@ -79,6 +79,84 @@ fn python_env() -> Option<PathBuf> {
     );
 }
 
+/// A child started in a process group of its own (its id is the group's), so that it and every
+/// process it starts can be stopped together: SIGTERM to the group, then SIGKILL to whatever is
+/// left after 10 s. Stopped on drop whatever the test's outcome.
+struct ProcessGroup {
+    child: std::process::Child,
+    stopped: bool,
+}
+
+impl ProcessGroup {
+    fn spawn(command: &mut Command) -> Self {
+        use std::os::unix::process::CommandExt as _;
+        let child = command
+            .process_group(0)
+            .spawn()
+            .expect("the process starts");
+        Self {
+            child,
+            stopped: false,
+        }
+    }
+
+    /// Whether any process of the group is alive (`kill -0 -PGID`).
+    fn alive(&self) -> bool {
+        Command::new("kill")
+            .args(["-0", "--", &format!("-{}", self.child.id())])
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success())
+    }
+
+    fn signal(&self, signal: &str) {
+        let _ = Command::new("kill")
+            .args([signal, "--", &format!("-{}", self.child.id())])
+            .stderr(Stdio::null())
+            .status();
+    }
+
+    fn stop(&mut self) {
+        if self.stopped {
+            return;
+        }
+        self.stopped = true;
+        self.signal("-TERM");
+        let _ = self.child.wait();
+        let started = std::time::Instant::now();
+        while self.alive() && started.elapsed() < std::time::Duration::from_secs(10) {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        if self.alive() {
+            self.signal("-KILL");
+            while self.alive() && started.elapsed() < std::time::Duration::from_secs(15) {
+                std::thread::sleep(std::time::Duration::from_millis(50));
+            }
+        }
+    }
+}
+
+impl Drop for ProcessGroup {
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
+/// The ids of the running `rerun` processes whose command line holds `args`
+/// (`pgrep -f "rerun.*ARGS"`).
+fn rerun_processes(args: &str) -> BTreeSet<u32> {
+    Command::new("pgrep")
+        .args(["-f", &format!("rerun.*{args}")])
+        .output()
+        .map(|o| {
+            String::from_utf8_lossy(&o.stdout)
+                .lines()
+                .filter_map(|l| l.trim().parse().ok())
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
 fn tool(venv: &Path, name: &str) -> Command {
     let mut c = Command::new(venv.join("bin").join(name));
     // The CLI sends no usage data on CI; say so everywhere.
@@ -313,13 +391,15 @@ fn connect_streams_the_run_into_a_listening_rerun() {
         .and_then(|l| l.local_addr())
         .expect("a free port")
         .port();
-    let mut server = tool(&venv, "rerun")
-        .args(["--bind", "127.0.0.1", "--port", &port.to_string(), "--save"])
-        .arg(&received)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("rerun starts");
+    // The `rerun` entry point is a Python wrapper that starts the real viewer binary as its
+    // child: both run in a process group of their own, stopped as a group by its id.
+    let mut server = ProcessGroup::spawn(
+        tool(&venv, "rerun")
+            .args(["--bind", "127.0.0.1", "--port", &port.to_string(), "--save"])
+            .arg(&received)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
     // Wait (at most 20 s) until it listens.
     let listening = (0..200).any(|_| {
         std::thread::sleep(std::time::Duration::from_millis(100));
@@ -338,10 +418,18 @@ fn connect_streams_the_run_into_a_listening_rerun() {
             &addr,
         ])
     });
-    // Give the server a moment to write what it received, then stop it.
+    // Give the server a moment to write what it received, then stop the whole group.
     std::thread::sleep(std::time::Duration::from_millis(500));
-    let _ = server.kill();
-    let _ = server.wait();
+    server.stop();
+    assert!(
+        !server.alive(),
+        "a process of the viewer's group outlived the test"
+    );
+    let left = rerun_processes(&format!("--port {port}"));
+    assert!(
+        left.is_empty(),
+        "rerun processes outlived the test: {left:?}"
+    );
     assert!(listening, "rerun listened on {addr}");
     let o = o.unwrap();
     assert!(o.status.success(), "{}", stderr(&o));

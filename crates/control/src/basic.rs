@@ -1,5 +1,5 @@
-//! Controller (a): the basic hardening logic (paper §V-A; controller.md §2). Its transition
-//! table is in the crate docs.
+//! Controller (a): the basic hardening logic (paper §V-A; `docs/model/controllers.md`, section
+//! "The basic hardening logic"). Its transition table is in the crate docs.
 
 use crate::corner::{CloseReason, CornerMode, CornerSignals, CornerState, OpenReason, ValveEvent};
 use crate::error::{ControlError, positive};

@@ -164,7 +164,8 @@ impl Closing {
     }
 }
 
-/// One corner's controller memory (controller.md §3.1). Copy; part of the simulation state.
+/// One corner's controller memory (`docs/model/controllers.md`, section "Memory per corner").
+/// Copy; part of the simulation state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CornerState {
     pub(crate) mode: CornerMode,

@@ -1,7 +1,7 @@
 //! Valve controllers for multichamber air suspensions: the handling-oriented stiffness control
 //! of Marini et al., "Handling-Oriented Stiffness Control of a Multichamber Suspension"
-//! (sections IV–V), reconstructed as state machines in the project's design note
-//! `controller.md`, with a few refinements of ours clearly marked as proposals.
+//! (sections IV–V), reconstructed as state machines (documented in `docs/model/controllers.md`),
+//! with a few refinements of ours clearly marked as proposals.
 //!
 //! One [`ValveController`] drives the four corners (FL, FR, RL, RR, the order of every array
 //! here) with the same policy, each corner on its own (the paper's decentralised approach).
@@ -33,7 +33,8 @@
 //! F_slow (default 0.4 Hz) for the paper's inversion test; the rate dF_fast/dt is the fast
 //! filter's own increment over the step divided by dt. The filters are linear, so filtering
 //! Ax, Ay and then applying the matrix equals filtering each corner's F. The cut-offs are
-//! the design note's proposal; the matrix is the paper's.
+//! airride's choice (`docs/model/controllers.md`, section "Filters"); the matrix is the
+//! paper's.
 //!
 //! # The policies ([`ControllerKind`])
 //!
@@ -45,12 +46,14 @@
 //!
 //! What is the paper and what is not: the paper gives eq. 3, T1 = 300 N, t_min = 100 ms, the
 //! two cycles and the fast/slow sign test, but its state-machine figures are missing. The
-//! states, guards, order and the other defaults (T2, T3, cut-offs, tol, T_backup) are the
-//! design note's reconstruction. Three refinements are this crate's proposals, off in
-//! `paper()` and switchable one by one, described on [`MultichamberParams`]: early
-//! inversion detection by a predicted zero crossing of F_fast confirmed by the unfiltered
-//! estimate, a steering-wheel-rate lead, and a stroke-timed re-close after an inversion
-//! opening.
+//! states, guards, order and the other defaults (T2, T3, cut-offs, tol, T_backup) are
+//! airride's reconstruction (`docs/model/controllers.md`, section "The paper's multichamber
+//! logic, as reconstructed"). Four refinements are this crate's proposals, off in `paper()`
+//! and switchable one by one, described on [`MultichamberParams`] and in
+//! `docs/model/controllers.md`, section "airride's `multichamber` logic and its options":
+//! early inversion detection by a predicted zero crossing of F_fast confirmed by the
+//! unfiltered estimate, a steering-wheel-rate lead, the committed re-close after a
+//! lead-triggered opening, and a stroke-timed re-close after an inversion opening.
 //!
 //! ## Basic hardening logic
 //!
@@ -99,7 +102,7 @@
 //! #3 and #6 become the basic opening `HARD → SOFT when |F| < T2 && dwell_ok`, so with both
 //! switches off the logic is the basic hardening logic step for step.
 //!
-//! Not implemented: the note's optional extra guard for T3 > T1 (WAIT_OPEN with an opposite
+//! Not implemented: an extra guard for T3 > T1 (WAIT_OPEN with an opposite
 //! |F| between T1 and T3 treated like #4). With T3 > T1 such a load waits for #6 and is closed
 //! again by #1.
 //!

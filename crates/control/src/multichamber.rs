@@ -1,6 +1,6 @@
-//! Controller (b): the multichamber-oriented logic (paper §V-B; controller.md §3). Its
-//! transition table is in the crate docs; the proposals are described on
-//! [`MultichamberParams`].
+//! Controller (b): the multichamber-oriented logic (paper §V-B; `docs/model/controllers.md`,
+//! section "The paper's multichamber logic, as reconstructed"). Its transition table is in the
+//! crate docs; the proposals are described on [`MultichamberParams`].
 
 use crate::basic::check_thresholds;
 use crate::corner::{
@@ -11,7 +11,8 @@ use crate::error::{ControlError, non_negative, positive};
 use crate::estimate::{DEFAULT_FAST_CUTOFF_HZ, DEFAULT_SLOW_CUTOFF_HZ, check_cutoffs};
 
 /// Parameters of the multichamber logic. Defaults ([`Self::paper`]) are the paper's values
-/// where it gives them and controller.md's proposals otherwise; the refinements are off.
+/// where it gives them and airride's reconstruction otherwise (`docs/model/controllers.md`,
+/// section "Switches and defaults"); the refinements are off.
 ///
 /// # Proposals (off in [`Self::paper`])
 ///
@@ -133,9 +134,9 @@ impl Default for MultichamberParams {
 }
 
 impl MultichamberParams {
-    /// The paper's logic as reconstructed in controller.md, with its defaults: T1 300 N,
-    /// T2 150 N, T3 300 N, 4 Hz / 0.4 Hz, t_min 100 ms, tol 2 mm, T_backup 0.5 s, both
-    /// features on, every refinement off.
+    /// The paper's logic as reconstructed in `docs/model/controllers.md`, with its defaults:
+    /// T1 300 N, T2 150 N, T3 300 N, 4 Hz / 0.4 Hz, t_min 100 ms, tol 2 mm, T_backup 0.5 s,
+    /// both features on, every refinement off.
     pub const fn paper() -> Self {
         Self {
             close_threshold_n: 300.0,
@@ -231,7 +232,7 @@ pub(crate) fn step(
     let agreement = f * s.slow_n;
     let closing_sign = c.closing.map(|k| k.sign);
 
-    // Signals (§3.3).
+    // Signals (`docs/model/controllers.md`, section "Signals, each step after the filters").
     let inv_raw = agreement < 0.0 && load > p.inversion_threshold_n;
     let inv_evt = inv_raw && c.inversion_armed && closing_sign.is_some_and(|sc| sign_of(f) != sc);
     if agreement > 0.0 {

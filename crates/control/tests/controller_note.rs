@@ -1,7 +1,7 @@
-//! The controller unit tests of controller.md §5, recomputed for the paper's geometry
-//! (H = 0.56 m, L = 3.3 m, T = 1.6 m, M = 2100 kg: HM/2L = 178.18 N, HM/2T = 367.5 N per
-//! m/s²; the note's times were for H = 0.55 m), plus the switchable features and the passive
-//! policies.
+//! The controller unit tests listed in `docs/model/controllers.md`, section "What the tests
+//! check" (tests 1–6), for the paper's geometry (H = 0.56 m, L = 3.3 m, T = 1.6 m,
+//! M = 2100 kg: HM/2L = 178.18 N, HM/2T = 367.5 N per m/s²), plus the switchable features and
+//! the passive policies.
 //!
 //! Conventions: 1 kHz unless stated, filters at rest, update n at t = n·dt sees the inputs of
 //! t, filters updated before the guards. With α = 1 − exp(−2π·4 Hz·1 ms) = 0.0248195, a step
@@ -31,7 +31,7 @@ fn multichamber(edit: impl FnOnce(&mut MultichamberParams)) -> ControllerKind {
     ControllerKind::Multichamber(p)
 }
 
-/// §5 test 1. F: 0 → 1000 N at t = 0, on every corner (lateral and longitudinal). Closed form:
+/// Test 1. F: 0 → 1000 N at t = 0, on every corner (lateral and longitudinal). Closed form:
 /// F_fast(14) = 296.62 N, F_fast(15) = 314.08 N, so the valve closes at the 15th step,
 /// t = 15 ms — geometry-independent, as the step is given in newtons.
 #[test]
@@ -188,7 +188,7 @@ fn all_policies() -> Vec<(&'static str, ControllerKind)> {
     ]
 }
 
-/// §5 test 3, and a busier input: no two valve changes of a corner less than t_min = 100 ms
+/// Test 3, and a busier input: no two valve changes of a corner less than t_min = 100 ms
 /// apart, for every policy and corner; passive policies never switch. The same busy input
 /// with t_min = 1 ms switches faster than every 100 ms, so the dwell is what keeps it apart.
 #[test]
@@ -263,7 +263,7 @@ fn dwell_separates_every_valve_change() {
     assert!(shortest < 0.1, "shortest gap {shortest}");
 }
 
-/// §5 test 4, the criterion itself: z_c = +7 mm, s_c = +1 opens for z ≤ +9 mm (and anywhere
+/// Test 4, the criterion itself: z_c = +7 mm, s_c = +1 opens for z ≤ +9 mm (and anywhere
 /// beyond z_c on the unloaded side); z_c = −7 mm, s_c = −1 for z ≥ −9 mm.
 #[test]
 fn kick_free_criterion() {
@@ -288,7 +288,7 @@ fn kick_free_criterion() {
     }
 }
 
-/// §5 test 4 through the state machine: a 2 m/s² turn (735 N) for 1 s with the strokes at
+/// Test 4 through the state machine: a 2 m/s² turn (735 N) for 1 s with the strokes at
 /// ±7 mm closes FR at +7 mm and FL at −7 mm (F_fast > 300 N at step 21); after the release
 /// WAIT_OPEN at 1.064 s (735 (1 − α)^64 < 150 N); the strokes then move from ±12 mm back at
 /// 10.3 mm/s and each valve opens at the first step inside the ±9 mm bound: t − 1 ≥ 3/10.3,
@@ -317,7 +317,7 @@ fn kick_free_opening_through_the_state_machine() {
     }
 }
 
-/// §5 test 5 inputs: FR sees F = 367.5 N·Ay with Ay = 5 sin(2π 0.5 t) m/s² for t < 6 s
+/// Test 5 inputs: FR sees F = 367.5 N·Ay with Ay = 5 sin(2π 0.5 t) m/s² for t < 6 s
 /// (1837.5 N), and the stroke z = 25 mm sin(2π 0.5 (t − 0.15)) for 0.15 ≤ t < 6.15 s.
 pub fn sinusoid(t: f64) -> EcuInputs {
     let ay = if t < 6.0 {
@@ -352,13 +352,13 @@ const RECLOSE: Option<ValveEvent> = Some(ValveEvent::Closed(CloseReason::Inversi
 const INVERSION: Option<ValveEvent> = Some(ValveEvent::Opened(OpenReason::Inversion));
 const KICK_FREE: Option<ValveEvent> = Some(ValveEvent::Opened(OpenReason::KickFree));
 
-/// §5 test 5, recomputed for H = 0.56 m (amplitude 1837.5 N instead of 1805 N). The times
-/// were obtained by iterating the two filter recurrences on u_n = 1837.5 sin(π n·1 ms) and the
-/// guards of §3.4 in a separate script; sanity checks in closed form: the 4 Hz filter lags a
-/// 0.5 Hz sine by arctan(π·0.0398)/π = 39.6 ms with gain 0.992, so F_fast ≈ 1823 N
-/// sin(π(t − 0.0396)) falls below 150 N at 1.013 s and passes −300 N at 1.092 s, when F_slow
-/// (lag 0.29 s) is still positive: the inversion is detected 92 ms after the Ay zero
-/// crossing (the note: 93 ms at 1805 N).
+/// Test 5, for H = 0.56 m (amplitude 1837.5 N). The times were obtained by iterating the two
+/// filter recurrences on u_n = 1837.5 sin(π n·1 ms) and the guards of
+/// `docs/model/controllers.md` (section "Transitions") in a separate script; sanity checks in
+/// closed form: the 4 Hz filter lags a 0.5 Hz sine by arctan(π·0.0398)/π = 39.6 ms with gain
+/// 0.992, so F_fast ≈ 1823 N sin(π(t − 0.0396)) falls below 150 N at 1.013 s and passes
+/// −300 N at 1.092 s, when F_slow (lag 0.29 s) is still positive: the inversion is detected
+/// 92 ms after the Ay zero crossing (93 ms with H = 0.55 m, an amplitude of 1805 N).
 ///
 /// At 3.092 s the kick-free test (z ≤ 2.587 + 2 mm) and the inversion test hold at the same
 /// step; #4 comes before #6, so the inversion wins. At most one INV_OPEN per half-wave.
@@ -423,10 +423,10 @@ fn single_turn(t: f64) -> EcuInputs {
     lateral(ay, [0.0; 4])
 }
 
-/// §5 test 6, recomputed: Ay ramps 0 → 5 m/s² over 0.5–1 s, holds to 4 s, ramps to 0 by
+/// Test 6: Ay ramps 0 → 5 m/s² over 0.5–1 s, holds to 4 s, ramps to 0 by
 /// 4.5 s, z = 0. FR (+1837.5 N) and FL (−1837.5 N) alike: close at 0.619 s (F_fast
 /// 300.19 N), WAIT_OPEN at 4.499 s (148.07 N), open kick-free at 4.500 s; never INV_OPEN
-/// (the note: 0.621 / 4.498 / 4.499 s at H = 0.55 m).
+/// (0.621 / 4.498 / 4.499 s with H = 0.55 m).
 #[test]
 fn no_false_inversion_on_a_single_turn() {
     use CornerMode::*;

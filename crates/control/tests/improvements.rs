@@ -1,7 +1,8 @@
 //! The proposals of this crate (early inversion detection, steering lead, stroke-timed
-//! re-close) on the scenarios of controller.md §5, plus step-length independence, errors and
-//! determinism. Same geometry and conventions as `controller_note.rs`; the expected times
-//! come from iterating the filter recurrences and the guards in a separate script.
+//! re-close) on the scenarios of `docs/model/controllers.md`, section "What the tests check",
+//! plus step-length independence, errors and determinism. Same geometry and conventions as
+//! `controller_note.rs`; the expected times come from iterating the filter recurrences and the
+//! guards in a separate script.
 
 mod common;
 
@@ -19,7 +20,7 @@ fn kind(edit: impl FnOnce(&mut MultichamberParams)) -> ControllerKind {
     ControllerKind::Multichamber(p)
 }
 
-/// controller.md §5 test 5 (see `controller_note.rs`).
+/// Test 5 of `docs/model/controllers.md` (see `controller_note.rs`).
 fn sinusoid(t: f64) -> EcuInputs {
     let ay = if t < 6.0 { 5.0 * (PI * t).sin() } else { 0.0 };
     let z = if (0.15..6.15).contains(&t) {
@@ -30,7 +31,7 @@ fn sinusoid(t: f64) -> EcuInputs {
     lateral(ay, [-z, z, -z, z])
 }
 
-/// controller.md §5 test 6.
+/// Test 6 of `docs/model/controllers.md`.
 fn single_turn(t: f64) -> EcuInputs {
     let ay = if t < 0.5 {
         0.0
@@ -182,7 +183,7 @@ fn stroke_timed_reclose_reports_late_recloses() {
     assert_sequence(&c, &want);
 }
 
-/// §5 test 6 with early detection on: the same events as the paper (close 0.619 s, WAIT_OPEN
+/// Test 6 with early detection on: the same events as the paper (close 0.619 s, WAIT_OPEN
 /// 4.499 s, kick-free open 4.500 s), on FR and FL, never INV_OPEN.
 ///
 /// The predicted crossing alone would fire here: the turn exit unloads at 3675 N/s

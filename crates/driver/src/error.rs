@@ -30,6 +30,16 @@ pub enum DriverError {
         /// Entries needed.
         min: usize,
     },
+    /// A list, or a table a builder would generate, would have more than `max` entries.
+    #[error("driver `{field}` would have {count} entries, more than the limit of {max}")]
+    TooMany {
+        /// Path of the list, or of the parameter that sizes it.
+        field: String,
+        /// Entries given or needed (saturated at `usize::MAX`).
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
     /// Two lists that pair up entry by entry have different lengths.
     #[error(
         "driver `{field}` has {len} entries but `{other_field}` has {other_len}: \
@@ -70,6 +80,7 @@ impl DriverError {
         match self {
             Self::InvalidField { field, .. }
             | Self::TooFew { field, .. }
+            | Self::TooMany { field, .. }
             | Self::LengthMismatch { field, .. }
             | Self::NotIncreasing { field, .. } => field,
         }
@@ -90,6 +101,11 @@ impl DriverError {
                 field: join(field),
                 count,
                 min,
+            },
+            Self::TooMany { field, count, max } => Self::TooMany {
+                field: join(field),
+                count,
+                max,
             },
             Self::LengthMismatch {
                 field,

@@ -100,7 +100,9 @@ pub use iso3888::{
     DoubleLaneChange, DoubleLaneChangeParams, Gate, ISO3888_1_LATERAL_OFFSET_M,
     TRANSITION_SAMPLE_SPACING_M, iso3888_1_double_lane_change,
 };
-pub use path::{CirclePath, LinePath, Path, PathCursor, PathProjection, Polyline, Turn};
+pub use path::{
+    CirclePath, LinePath, MAX_PATH_POINTS, Path, PathCursor, PathProjection, Polyline, Turn,
+};
 pub use preview::{
     FEEDFORWARD_WINDOW_MIN_M, PreviewDriver, PreviewDriverParams, PreviewInputs, PreviewReport,
     PreviewState,
@@ -108,4 +110,4 @@ pub use preview::{
 pub use pursuit::{PurePursuit, PurePursuitParams, PursuitInputs, PursuitReport, PursuitState};
 pub use signals::{SINE_SAMPLES_PER_CYCLE, chicane, ramp, sine_with_dwell, step_steer};
 pub use speed::{PedalMode, Pedals, SpeedController, SpeedControllerParams, SpeedControllerState};
-pub use table::{Interpolation, TableCursor, TimeTable};
+pub use table::{Interpolation, MAX_TABLE_POINTS, TableCursor, TimeTable};

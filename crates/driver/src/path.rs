@@ -57,6 +57,10 @@ pub struct CirclePath {
     turn: Turn,
 }
 
+/// Most points a [`Polyline`] may hold: a bound that turns an absurd count into an error
+/// instead of an allocation failure.
+pub const MAX_PATH_POINTS: usize = 1_000_000;
+
 /// Straight segments through points in the road plane, parameterised by arc length.
 ///
 /// Beyond its ends the polyline continues along its first and last segments (negative arc
@@ -229,9 +233,17 @@ impl Polyline {
     ///
     /// # Errors
     ///
-    /// [`DriverError::TooFew`] for fewer than 2 points, [`DriverError::InvalidField`] naming
+    /// [`DriverError::TooFew`] for fewer than 2 points, [`DriverError::TooMany`] for more than
+    /// [`MAX_PATH_POINTS`], [`DriverError::InvalidField`] naming
     /// `points[i]` for a non-finite coordinate or a point that repeats the one before it.
     pub fn new(points: Vec<[f64; 2]>) -> Result<Self, DriverError> {
+        if points.len() > MAX_PATH_POINTS {
+            return Err(DriverError::TooMany {
+                field: "points".into(),
+                count: points.len(),
+                max: MAX_PATH_POINTS,
+            });
+        }
         if points.len() < 2 {
             return Err(DriverError::TooFew {
                 field: "points".into(),

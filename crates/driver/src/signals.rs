@@ -5,7 +5,7 @@
 //! in rad for the steering maneuvers, a pedal position or a speed for a [`ramp`].
 
 use crate::error::{DriverError, require_finite, require_non_negative, require_positive};
-use crate::table::{Interpolation, TimeTable};
+use crate::table::{Interpolation, MAX_TABLE_POINTS, TimeTable};
 
 /// Phase samples per sine cycle in [`sine_with_dwell`]: one per degree, so the peaks and the
 /// zero crossings are samples and the linear interpolation between samples is within
@@ -35,13 +35,37 @@ pub fn ramp(t0_s: f64, ramp_secs: f64, from: f64, to: f64) -> Result<TimeTable, 
             vec![t0_s - STEP_ANCHOR_SECS, t0_s],
             vec![from, to],
             Interpolation::Step,
-        );
+        )
+        .map_err(|e| generated(e, "t0_s", t0_s, "small enough that t0_s − 1 s < t0_s"));
     }
     TimeTable::new(
         vec![t0_s, t0_s + ramp_secs],
         vec![from, to],
         Interpolation::Linear,
     )
+    .map_err(|e| {
+        generated(
+            e,
+            "ramp_secs",
+            ramp_secs,
+            "0 or long enough that t0_s + ramp_secs > t0_s",
+        )
+    })
+}
+
+/// An error of a table a builder generated, blamed on the parameter that made it so: the
+/// caller never wrote the table's times, so `times_s[i]` would name nothing it can change.
+fn generated(e: DriverError, field: &str, value: f64, rule: &str) -> DriverError {
+    match e {
+        DriverError::NotIncreasing { .. } | DriverError::InvalidField { .. } => {
+            DriverError::InvalidField {
+                field: field.to_owned(),
+                value,
+                rule: rule.to_owned(),
+            }
+        }
+        other => other,
+    }
 }
 
 /// Step steer (ISO 7401 style): zero until `t0_s`, then a linear ramp reaching `amplitude`
@@ -71,7 +95,9 @@ pub fn step_steer(t0_s: f64, ramp_secs: f64, amplitude: f64) -> Result<TimeTable
 /// # Errors
 ///
 /// [`DriverError::InvalidField`] for a `freq_hz` not finite and > 0, a `dwell_secs` not
-/// finite and >= 0, or a non-finite `amplitude` or `t0_s`.
+/// finite and >= 0, or a non-finite `amplitude` or `t0_s`; naming `freq_hz` (or `dwell_secs`)
+/// when the samples would not fall at distinct finite times (the table's times are generated,
+/// so they are never blamed).
 pub fn sine_with_dwell(
     freq_hz: f64,
     amplitude: f64,
@@ -96,7 +122,25 @@ pub fn sine_with_dwell(
         times.push(t0_s + f64::from(k) * dt + delay);
         values.push(amplitude * sin_of_sample(k, n));
     }
-    TimeTable::new(times, values, Interpolation::Linear)
+    // The dwell is the culprit when it is shorter than one sample spacing, the frequency
+    // otherwise (its samples fall on one time).
+    let dwell_point = (peak + 1) as usize;
+    TimeTable::new(times, values, Interpolation::Linear).map_err(|e| match e {
+        DriverError::NotIncreasing { index, .. } if dwell_secs > 0.0 && index == dwell_point => {
+            generated(
+                e,
+                "dwell_secs",
+                dwell_secs,
+                "0 or long enough that the dwell ends after its peak at t0_s",
+            )
+        }
+        e => generated(
+            e,
+            "freq_hz",
+            freq_hz,
+            "such that its samples (360 per cycle) fall at distinct, finite times after t0_s",
+        ),
+    })
 }
 
 /// A chicane of alternating held steps: zero until `t0_s`; then `n_phases` plateaus at
@@ -108,9 +152,11 @@ pub fn sine_with_dwell(
 ///
 /// # Errors
 ///
-/// [`DriverError::TooFew`] naming `n_phases` when it is 0; [`DriverError::InvalidField`] for
+/// [`DriverError::TooFew`] naming `n_phases` when it is 0, [`DriverError::TooMany`] naming it
+/// when the table would exceed [`MAX_TABLE_POINTS`]; [`DriverError::InvalidField`] for
 /// a `hold_secs` not finite and > 0, a `ramp_secs` not finite and >= 0, or a non-finite
-/// `amplitude` or `t0_s`.
+/// `amplitude` or `t0_s`, and naming `hold_secs` or `ramp_secs` when a phase would not start
+/// after the one before (too short at so late a `t0_s`, or so long the times overflow).
 pub fn chicane(
     t0_s: f64,
     amplitude: f64,
@@ -129,6 +175,28 @@ pub fn chicane(
             min: 1,
         });
     }
+    // Two points per phase and two more: bounded before anything is allocated.
+    let points = n_phases.saturating_mul(2).saturating_add(2);
+    if points > MAX_TABLE_POINTS {
+        return Err(DriverError::TooMany {
+            field: "n_phases".into(),
+            count: points,
+            max: MAX_TABLE_POINTS,
+        });
+    }
+    let culprit = if ramp_secs > 0.0 && ramp_secs < hold_secs {
+        ("ramp_secs", ramp_secs)
+    } else {
+        ("hold_secs", hold_secs)
+    };
+    let blame = |e| {
+        generated(
+            e,
+            culprit.0,
+            culprit.1,
+            "long enough that every phase starts after the previous one, at t0_s and beyond",
+        )
+    };
     let levels = (0..n_phases).map(|k| if k % 2 == 0 { amplitude } else { -amplitude });
     if ramp_secs == 0.0 {
         let mut times = vec![t0_s - STEP_ANCHOR_SECS];
@@ -141,7 +209,7 @@ pub fn chicane(
         }
         times.push(t);
         values.push(0.0);
-        return TimeTable::new(times, values, Interpolation::Step);
+        return TimeTable::new(times, values, Interpolation::Step).map_err(blame);
     }
     let mut times = vec![t0_s];
     let mut values = vec![0.0];
@@ -156,7 +224,7 @@ pub fn chicane(
     }
     times.push(t + ramp_secs);
     values.push(0.0);
-    TimeTable::new(times, values, Interpolation::Linear)
+    TimeTable::new(times, values, Interpolation::Linear).map_err(blame)
 }
 
 /// `sin(2π k / n)`, exact at the quarter-cycle samples (`n` a multiple of 4).
@@ -247,6 +315,54 @@ mod tests {
         assert_eq!(s.value_at(s.end_s()), 0.0);
         assert_eq!(
             chicane(0.0, 1.0, 1.0, 0, 0.1).unwrap_err().field(),
+            "n_phases"
+        );
+    }
+
+    #[test]
+    fn generated_tables_blame_the_parameter_not_their_times() {
+        // So high a frequency that 360 samples per cycle fall on one time at t0 = 1000 s.
+        let e = sine_with_dwell(1e13, 1.0, 0.5, 1000.0).unwrap_err();
+        assert_eq!(e.field(), "freq_hz", "{e}");
+        assert!(e.to_string().contains("distinct, finite times"), "{e}");
+        let e = sine_with_dwell(0.7, 1.0, 1e-300, 1000.0).unwrap_err();
+        assert_eq!(e.field(), "dwell_secs", "{e}");
+        let e = chicane(1000.0, 1.0, 1e-300, 3, 0.0).unwrap_err();
+        assert_eq!(e.field(), "hold_secs", "{e}");
+        let e = chicane(1000.0, 1.0, 1.0, 3, 1e-300).unwrap_err();
+        assert_eq!(e.field(), "ramp_secs", "{e}");
+        let e = step_steer(1000.0, 1e-300, 1.0).unwrap_err();
+        assert_eq!(e.field(), "ramp_secs", "{e}");
+    }
+
+    #[test]
+    fn a_chicane_too_long_for_the_table_budget_is_refused_before_allocating() {
+        let e = chicane(0.0, 1.0, 1.0, u32::MAX as usize, 0.1).unwrap_err();
+        assert_eq!(
+            e,
+            DriverError::TooMany {
+                field: "n_phases".into(),
+                count: 2 * (u32::MAX as usize) + 2,
+                max: MAX_TABLE_POINTS,
+            }
+        );
+        assert!(
+            e.to_string()
+                .contains("would have 8589934592 entries, more than the limit of 1000000"),
+            "{e}"
+        );
+        let largest = (MAX_TABLE_POINTS - 2) / 2;
+        assert_eq!(
+            chicane(0.0, 1.0, 1.0, largest, 0.1)
+                .unwrap()
+                .times_s()
+                .len(),
+            MAX_TABLE_POINTS
+        );
+        assert_eq!(
+            chicane(0.0, 1.0, 1.0, largest + 1, 0.1)
+                .unwrap_err()
+                .field(),
             "n_phases"
         );
     }

@@ -25,7 +25,7 @@ use airride_record::scene::{
     force_arrow_origin, ground_force_in_world,
 };
 use airride_record::signals::{Sample, Sampler};
-use airride_record::{AtomicFile, RecordError};
+use airride_record::{AtomicFile, RecordError, Staged};
 use airride_sim::articulation::Geometry;
 use airride_sim::kinematics::Kinematics;
 use airride_sim::{Corner, RunModel, StepRecord};
@@ -148,7 +148,11 @@ impl McapRecorder {
     pub fn create(path: &Path, model: &RunModel, options: Options) -> Result<Self, RecordError> {
         let file = AtomicFile::create(path)?;
         let err = |e: mcap::McapError| mcap_error(path, e);
+        // A device, pipe or standard output is written as a stream: chunks are built in memory
+        // instead of being patched in place (the file's bytes are the same).
+        let stream = !file.seekable();
         let mut writer = mcap::WriteOptions::new()
+            .disable_seeking(stream)
             // LZ4: a few times cheaper than zstd for a little larger files; every MCAP reader
             // (Foxglove, Rerun, the mcap libraries) reads both.
             .compression(Some(mcap::Compression::Lz4))
@@ -336,11 +340,17 @@ impl McapRecorder {
     }
 
     /// Writes the summary section and moves the file into place.
-    pub fn finish(mut self) -> Result<PathBuf, RecordError> {
+    pub fn finish(self) -> Result<PathBuf, RecordError> {
+        Ok(self.stage()?.commit()?.keep())
+    }
+
+    /// Writes the summary section and completes the file without moving it into place (see
+    /// [`airride_record::commit_all`]).
+    pub fn stage(mut self) -> Result<Staged, RecordError> {
         self.writer
             .finish()
             .map_err(|e| mcap_error(&self.path, e))?;
-        self.writer.into_inner().finish()
+        self.writer.into_inner().stage()
     }
 }
 

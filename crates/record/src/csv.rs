@@ -8,7 +8,7 @@ use airride_sim::{Corner, StepRecord};
 
 use crate::signals::{CORNER_SIGNALS, VEHICLE_SIGNALS};
 
-use crate::{AtomicFile, RecordError};
+use crate::{AtomicFile, RecordError, Staged};
 
 /// The CSV header: vehicle columns, then each corner quantity for fl, fr, rl, rr.
 pub fn csv_header() -> String {
@@ -29,8 +29,9 @@ pub struct CsvWriter {
 }
 
 impl CsvWriter {
-    /// Creates `path` (written in place only when [`CsvWriter::finish`] succeeds) and writes the
-    /// header.
+    /// Creates `path` (a regular or new file appears at its name only when
+    /// [`CsvWriter::finish`] succeeds; a device, pipe or `-` is written as it goes) and writes
+    /// the header.
     pub fn create(path: &Path) -> Result<Self, RecordError> {
         let mut file = AtomicFile::create(path)?;
         let header = csv_header();
@@ -65,5 +66,10 @@ impl CsvWriter {
     /// Completes the file and moves it into place.
     pub fn finish(self) -> Result<PathBuf, RecordError> {
         self.file.finish()
+    }
+
+    /// Completes the file without moving it into place (see [`crate::commit_all`]).
+    pub fn stage(self) -> Result<Staged, RecordError> {
+        self.file.stage()
     }
 }

@@ -11,7 +11,9 @@ mod csv;
 pub mod scene;
 pub mod signals;
 
-pub use atomic::{AtomicFile, PartialPath};
+pub use atomic::{
+    AtomicFile, Committed, OutputKind, OutputTarget, PartialPath, Staged, commit_all,
+};
 pub use csv::{CsvWriter, csv_header};
 pub use scene::Scene;
 pub use signals::{CORNER_SIGNALS, Signal, VEHICLE_SIGNALS};

@@ -34,8 +34,9 @@ mod plot;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use airride_sim::indexes::{self, RunIndexes};
-use airride_sim::{RunModel, SimError, Simulation, StepRecord, ValveMode};
+use airride_sim::indexes::RunIndexes;
+use airride_sim::stream::{self, Flow, StreamError};
+use airride_sim::{Corner, RunModel, SimError, StepRecord, ValveMode};
 
 pub use compare::{CompareOutput, CompareRow, Comparison, compare};
 pub use paper::{FIGURE_SIZES, report};
@@ -68,7 +69,8 @@ pub enum ReportError {
     Spring(String),
 }
 
-/// One simulated run, every step kept.
+/// One simulated run: its indexes, and the records its figures need (at most
+/// [`PLOT_RECORDS`] evenly spaced ones, plus those on either side of each valve switch).
 #[derive(Debug)]
 pub(crate) struct Run {
     pub mode: ValveMode,
@@ -109,19 +111,47 @@ pub(crate) fn run_models(models: Vec<(ValveMode, Arc<RunModel>)>) -> Result<Vec<
     })
 }
 
+/// Most records a run keeps for its figures (besides the ones around valve switches).
+const PLOT_RECORDS: u64 = 20_000;
+
 fn simulate(mode: ValveMode, model: Arc<RunModel>) -> Result<Run, ReportError> {
-    let mut sim = Simulation::new(Arc::clone(&model))?;
-    let (_, total) = sim.progress();
-    let mut records = Vec::with_capacity(usize::try_from(total).unwrap_or(0));
-    while !sim.is_finished() {
-        records.push(*sim.step()?);
+    let every = model.steps_total().div_ceil(PLOT_RECORDS).max(1);
+    let mut records: Vec<StepRecord> = Vec::new();
+    let mut previous: Option<StepRecord> = None;
+    let streamed = stream::run(&model, |step, record, _| {
+        // Every `every`-th record, and the two on either side of every valve switch, so that
+        // the figures mark each switch at its step.
+        let switched = previous.is_some_and(|p| {
+            Corner::ALL
+                .iter()
+                .any(|&c| p.corners[c].valve_open != record.corners[c].valve_open)
+        });
+        if switched
+            && let Some(p) = previous
+            && records.last().is_none_or(|l| l.time_s < p.time_s)
+        {
+            records.push(p);
+        }
+        if switched || step % every == 0 || step == 1 {
+            records.push(*record);
+        }
+        previous = Some(*record);
+        Ok::<_, std::convert::Infallible>(Flow::Continue(()))
+    })
+    .map_err(|e| match e {
+        StreamError::Sim(e) => ReportError::Sim(e),
+        StreamError::Observer(never) => match never {},
+    })?;
+    if let Some(p) = previous
+        && records.last().is_none_or(|l| l.time_s < p.time_s)
+    {
+        records.push(p);
     }
-    let indexes = indexes::compute(&records, model.step_secs);
     Ok(Run {
         mode,
         model,
         records,
-        indexes,
+        indexes: streamed.indexes,
     })
 }
 

@@ -25,7 +25,7 @@ use airride_record::scene::{
     force_arrow_origin, ground_force_in_world,
 };
 use airride_record::signals::{Sample, Sampler};
-use airride_record::{CORNER_SIGNALS, PartialPath, RecordError, VEHICLE_SIGNALS};
+use airride_record::{CORNER_SIGNALS, PartialPath, RecordError, Staged, VEHICLE_SIGNALS};
 use airride_sim::articulation::Geometry;
 use airride_sim::kinematics::Kinematics;
 use airride_sim::{Corner, RunModel, StepRecord};
@@ -41,35 +41,78 @@ pub const APPLICATION_ID: &str = "airride";
 /// The default gRPC address of a Rerun viewer (`rerun` listens there).
 pub const DEFAULT_CONNECT_URL: &str = "rerun+http://127.0.0.1:9876/proxy";
 /// How long the end of a run waits for a viewer to take what was streamed.
-const VIEWER_FLUSH_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(30);
-/// How long to wait for a viewer to accept a connection before the run starts.
-const VIEWER_PROBE_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(3);
+const VIEWER_FLUSH_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(20);
+/// How long to wait for a viewer to accept a connection and answer the HTTP/2 handshake
+/// before the run starts.
+const VIEWER_PROBE_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(5);
 
-/// Fails fast when nothing listens at a `rerun+http(s)://HOST:PORT/…` address (the SDK itself
-/// would buffer the whole run and wait for a viewer for ever).
+/// The HTTP/2 client connection preface followed by an empty SETTINGS frame (RFC 9113 §3.4).
+const H2_PREFACE: &[u8] = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n\x00\x00\x00\x04\x00\x00\x00\x00\x00";
+
+/// Fails fast when no Rerun viewer answers at a `rerun+http(s)://HOST:PORT/…` address: nothing
+/// listens, or a peer accepts the connection but does not answer gRPC's HTTP/2 handshake
+/// within [`VIEWER_PROBE_TIMEOUT`] (the SDK itself would buffer the whole run and wait for a
+/// viewer for ever).
 fn probe_viewer(url: &str) -> Result<(), String> {
+    probe_viewer_within(url, VIEWER_PROBE_TIMEOUT)
+}
+
+fn probe_viewer_within(url: &str, timeout: std::time::Duration) -> Result<(), String> {
+    use std::io::{Read, Write};
     use std::net::ToSocketAddrs;
-    let authority = url
-        .split_once("://")
-        .map_or(url, |(_, rest)| rest)
-        .split('/')
-        .next()
-        .unwrap_or_default();
+    let (scheme, rest) = url.split_once("://").unwrap_or(("", url));
+    let authority = rest.split('/').next().unwrap_or_default();
     let addrs: Vec<_> = authority
         .to_socket_addrs()
         .map_err(|e| format!("cannot resolve `{authority}`: {e}"))?
         .collect();
-    if addrs
-        .iter()
-        .any(|a| std::net::TcpStream::connect_timeout(a, VIEWER_PROBE_TIMEOUT).is_ok())
-    {
-        Ok(())
-    } else {
-        Err(format!(
-            "no Rerun viewer is listening at {authority}; start one with `rerun` (it listens on \
-             127.0.0.1:9876) or give its address to --connect"
-        ))
+    let deadline = std::time::Instant::now() + timeout;
+    let mut last = None;
+    for addr in &addrs {
+        let left = deadline.saturating_duration_since(std::time::Instant::now());
+        if left.is_zero() {
+            break;
+        }
+        let mut stream = match std::net::TcpStream::connect_timeout(addr, left) {
+            Ok(s) => s,
+            Err(e) => {
+                last = Some(e.to_string());
+                continue;
+            }
+        };
+        // TLS (`rerun+https`) cannot be probed past the connection.
+        if scheme.ends_with("https") {
+            return Ok(());
+        }
+        let answer = (|| -> std::io::Result<[u8; 9]> {
+            let left = deadline.saturating_duration_since(std::time::Instant::now());
+            let left = left.max(std::time::Duration::from_millis(1));
+            stream.set_write_timeout(Some(left))?;
+            stream.set_read_timeout(Some(left))?;
+            stream.write_all(H2_PREFACE)?;
+            let mut frame = [0_u8; 9];
+            stream.read_exact(&mut frame)?;
+            Ok(frame)
+        })();
+        return match answer {
+            // A server's first frame is its SETTINGS frame (type 4).
+            Ok(frame) if frame[3] == 0x04 => Ok(()),
+            Ok(_) => Err(format!(
+                "{authority} answered, but not as a Rerun viewer (no gRPC/HTTP2 handshake); \
+                 give the address of a running `rerun` to --connect"
+            )),
+            Err(e) => Err(format!(
+                "{authority} accepted the connection but did not answer the gRPC handshake \
+                 within {} s ({e}); is a Rerun viewer listening there?",
+                timeout.as_secs_f64()
+            )),
+        };
     }
+    Err(format!(
+        "no Rerun viewer is listening at {authority}{}; start one with `rerun` (it listens on \
+         127.0.0.1:9876) or give its address to --connect",
+        last.map_or_else(String::new, |e| format!(" ({e})"))
+    ))
 }
 
 /// Samples buffered before a bulk send: one second of a 1 kHz run.
@@ -507,7 +550,17 @@ impl RerunRecorder {
 
     /// Sends what is buffered, waits for the sink, and moves the file into place. Returns the
     /// file's path (`None` when streaming to a viewer).
-    pub fn finish(mut self) -> Result<Option<PathBuf>, RecordError> {
+    pub fn finish(self) -> Result<Option<PathBuf>, RecordError> {
+        match self.stage()? {
+            Some(staged) => Ok(Some(staged.commit()?.keep())),
+            None => Ok(None),
+        }
+    }
+
+    /// Sends what is buffered and waits for the sink (a viewer at most
+    /// [`VIEWER_FLUSH_TIMEOUT`]); a file is then complete but not yet at its name (see
+    /// [`airride_record::commit_all`]). `None` when streaming to a viewer.
+    pub fn stage(mut self) -> Result<Option<Staged>, RecordError> {
         self.flush()?;
         match &self.target {
             Target::File(_) => self.rec.flush_blocking(),
@@ -516,10 +569,7 @@ impl RerunRecorder {
         }
         .map_err(|e| rerun_error(&self.target, e))?;
         self.rec.disconnect();
-        match self.file.take() {
-            Some(file) => file.finish().map(Some),
-            None => Ok(None),
-        }
+        self.file.take().map(PartialPath::stage).transpose()
     }
 }
 
@@ -598,5 +648,58 @@ fn log_visual(
                 Err(_) => Ok(()),
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_peer_that_accepts_and_never_answers_fails_the_probe_in_time() {
+        let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+        let addr = listener.local_addr().unwrap();
+        // Accept and hold the connection without a word.
+        let holder = std::thread::spawn(move || listener.accept().map(|(s, _)| s));
+        let started = std::time::Instant::now();
+        let e = probe_viewer_within(
+            &format!("rerun+http://{addr}/proxy"),
+            std::time::Duration::from_millis(300),
+        )
+        .unwrap_err();
+        assert!(started.elapsed() < std::time::Duration::from_secs(5));
+        assert!(
+            e.contains(&addr.to_string()) && e.contains("did not answer the gRPC handshake"),
+            "{e}"
+        );
+        drop(holder.join());
+    }
+
+    #[test]
+    fn nothing_listening_fails_the_probe() {
+        let addr = {
+            let l = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+            l.local_addr().unwrap()
+        };
+        let e = probe_viewer(&format!("rerun+http://{addr}/proxy")).unwrap_err();
+        assert!(
+            e.contains("no Rerun viewer is listening") && e.contains(&addr.to_string()),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_peer_that_speaks_another_protocol_is_not_a_viewer() {
+        use std::io::Write;
+        let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+        let addr = listener.local_addr().unwrap();
+        let server = std::thread::spawn(move || {
+            let (mut s, _) = listener.accept().unwrap();
+            s.write_all(b"HTTP/1.1 400 Bad Request\r\n\r\n").unwrap();
+            s
+        });
+        let e = probe_viewer(&format!("rerun+http://{addr}/proxy")).unwrap_err();
+        assert!(e.contains("not as a Rerun viewer"), "{e}");
+        drop(server.join());
     }
 }

@@ -180,14 +180,206 @@ pub struct Articulation {
     pub root: usize,
 }
 
-impl Articulation {
-    /// Reads and checks the URDF at `path`.
-    pub fn load(path: &Path) -> Result<Self, SimError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SimError::Urdf {
+/// Largest URDF file read, in bytes (16 MiB; the sedan's is 10 kB).
+pub const MAX_URDF_BYTES: u64 = 16 << 20;
+
+/// Deepest nesting of XML elements accepted in a URDF (the format needs 5: robot, link,
+/// visual, geometry, box). Checked on the text before it is parsed, whose parsers recurse.
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// Most links (and so joints) a URDF may have (a car has about a dozen).
+pub const MAX_URDF_LINKS: usize = 1_000;
+
+/// Largest mesh file a URDF visual may name, in bytes (64 MiB).
+pub const MAX_MESH_BYTES: u64 = 64 << 20;
+
+/// Reads at most `max_bytes` of the regular file at `path` (links followed): a device, a FIFO or
+/// a directory is refused before anything is read, and a file that grows past the limit while
+/// it is read is refused after `max_bytes + 1` bytes. `what` names the file in messages.
+fn read_regular_file(path: &Path, max_bytes: u64, what: &str) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read {what}: {e}"))?;
+    let meta = file
+        .metadata()
+        .map_err(|e| format!("cannot read {what}: {e}"))?;
+    if !meta.is_file() {
+        return Err(format!(
+            "{what} is not a regular file (a device, a FIFO or a directory); only regular files \
+             are read"
+        ));
+    }
+    if meta.len() > max_bytes {
+        return Err(format!(
+            "{what} is {} bytes, more than the limit of {max_bytes} bytes",
+            meta.len()
+        ));
+    }
+    let mut bytes = Vec::new();
+    file.take(max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read {what}: {e}"))?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(format!(
+            "{what} grew past the limit of {max_bytes} bytes while it was read"
+        ));
+    }
+    Ok(bytes)
+}
+
+/// Reads a mesh file a URDF visual names (resolved with [`mesh_path`]): a regular file of at
+/// most [`MAX_MESH_BYTES`], never more read than that. For recorders that embed meshes.
+pub fn read_mesh(path: &Path) -> Result<Vec<u8>, SimError> {
+    read_regular_file(path, MAX_MESH_BYTES, &format!("mesh `{}`", path.display())).map_err(
+        |message| SimError::Urdf {
             path: path.to_owned(),
-            message: format!("cannot read the file: {e}"),
-        })?;
-        Self::parse(path, &text)
+            message,
+        },
+    )
+}
+
+/// Where the mesh `filename` of a visual in the URDF at `urdf_path` lies: `package://` and
+/// `file://` prefixes dropped, relative names taken from the URDF's folder.
+pub fn mesh_path(urdf_path: &Path, filename: &str) -> PathBuf {
+    let name = filename
+        .strip_prefix("package://")
+        .or_else(|| filename.strip_prefix("file://"))
+        .unwrap_or(filename);
+    urdf_path
+        .parent()
+        .unwrap_or_else(|| Path::new("."))
+        .join(name)
+}
+
+/// The first place where `text` nests XML elements deeper than `max_depth`, as (depth, line),
+/// or a construct the loader refuses (an entity declaration). Comments, processing
+/// instructions, CDATA sections and self-closing tags do not nest; quoted attribute values are
+/// skipped.
+fn check_xml_nesting(text: &str, max_depth: usize) -> Result<(), String> {
+    let bytes = text.as_bytes();
+    let line_at = |i: usize| 1 + bytes[..i].iter().filter(|&&b| b == b'\n').count();
+    let find = |from: usize, pat: &str| {
+        text.get(from..)
+            .and_then(|t| t.find(pat))
+            .map(|k| from + k + pat.len())
+    };
+    let mut depth = 0usize;
+    let mut i = 0;
+    while let Some(k) = text.get(i..).and_then(|t| t.find('<')) {
+        let at = i + k;
+        let rest = &text[at..];
+        let unclosed = |what: &str| format!("unterminated {what} starting at line {}", line_at(at));
+        i = if rest.starts_with("<!--") {
+            find(at + 4, "-->").ok_or_else(|| unclosed("comment"))?
+        } else if rest.starts_with("<![CDATA[") {
+            find(at + 9, "]]>").ok_or_else(|| unclosed("CDATA section"))?
+        } else if rest.starts_with("<?") {
+            find(at + 2, "?>").ok_or_else(|| unclosed("processing instruction"))?
+        } else if rest.starts_with("<!") {
+            // A DOCTYPE, possibly with an internal subset in brackets.
+            let mut j = at + 2;
+            let mut brackets = 0usize;
+            loop {
+                match bytes.get(j) {
+                    None => return Err(unclosed("declaration")),
+                    Some(b'[') => brackets += 1,
+                    Some(b']') => brackets = brackets.saturating_sub(1),
+                    Some(b'>') if brackets == 0 => break,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if text[at..j].contains("<!ENTITY") {
+                return Err(format!(
+                    "declares XML entities (line {}); a URDF may not: they can expand without bound",
+                    line_at(at)
+                ));
+            }
+            j + 1
+        } else {
+            // A start or end tag: to its `>`, outside quoted attribute values.
+            let mut j = at + 1;
+            let mut quote = None;
+            loop {
+                match (bytes.get(j), quote) {
+                    (None, _) => return Err(unclosed("tag")),
+                    (Some(&q), Some(open)) if q == open => quote = None,
+                    (Some(b'"' | b'\''), None) => quote = bytes.get(j).copied(),
+                    (Some(b'>'), None) => break,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if rest.starts_with("</") {
+                depth = depth.saturating_sub(1);
+            } else if bytes[j - 1] != b'/' {
+                depth += 1;
+                if depth > max_depth {
+                    return Err(format!(
+                        "nests XML elements more than {max_depth} deep (line {}); at most \
+                         {max_depth} levels are allowed (MAX_XML_DEPTH)",
+                        line_at(at)
+                    ));
+                }
+            }
+            j + 1
+        };
+    }
+    Ok(())
+}
+
+impl Articulation {
+    /// Reads and checks the URDF at `path`: a regular file of at most [`MAX_URDF_BYTES`];
+    /// every mesh file its visuals name, where one exists, must be a regular file of at most
+    /// [`MAX_MESH_BYTES`] (a mesh that is missing is drawn as nothing).
+    pub fn load(path: &Path) -> Result<Self, SimError> {
+        let err = |message: String| SimError::Urdf {
+            path: path.to_owned(),
+            message,
+        };
+        let bytes = read_regular_file(path, MAX_URDF_BYTES, "the file").map_err(err)?;
+        let text = String::from_utf8(bytes)
+            .map_err(|e| err(format!("the file is not UTF-8 text: {e}")))?;
+        let articulation = Self::parse(path, &text)?;
+        articulation.check_meshes()?;
+        Ok(articulation)
+    }
+
+    /// Every mesh file named by a visual that exists must be a regular file within
+    /// [`MAX_MESH_BYTES`] (metadata with links followed; nothing is read).
+    fn check_meshes(&self) -> Result<(), SimError> {
+        for link in &self.links {
+            for visual in &link.visuals {
+                let Geometry::Mesh { filename, .. } = &visual.geometry else {
+                    continue;
+                };
+                let file = mesh_path(&self.path, filename);
+                let Ok(meta) = std::fs::metadata(&file) else {
+                    continue;
+                };
+                let problem = if !meta.is_file() {
+                    Some("is not a regular file (a device, a FIFO or a directory)".to_owned())
+                } else if meta.len() > MAX_MESH_BYTES {
+                    Some(format!(
+                        "is {} bytes, more than the limit of {MAX_MESH_BYTES} bytes \
+                         (MAX_MESH_BYTES)",
+                        meta.len()
+                    ))
+                } else {
+                    None
+                };
+                if let Some(problem) = problem {
+                    return Err(SimError::Urdf {
+                        path: self.path.clone(),
+                        message: format!(
+                            "link `{}` has a visual mesh `{filename}` ({}) that {problem}",
+                            link.name,
+                            file.display()
+                        ),
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Checks a URDF given as text; `path` is only used in messages.
@@ -196,8 +388,24 @@ impl Articulation {
             path: path.to_owned(),
             message,
         };
+        if text.len() as u64 > MAX_URDF_BYTES {
+            return Err(err(format!(
+                "the URDF is {} bytes, more than the limit of {MAX_URDF_BYTES} bytes \
+                 (MAX_URDF_BYTES)",
+                text.len()
+            )));
+        }
+        check_xml_nesting(text, MAX_XML_DEPTH).map_err(|m| err(format!("the URDF {m}")))?;
         let robot =
             urdf_rs::read_from_string(text).map_err(|e| err(format!("not a valid URDF: {e}")))?;
+        if robot.links.len() > MAX_URDF_LINKS || robot.joints.len() > MAX_URDF_LINKS {
+            return Err(err(format!(
+                "the URDF has {} links and {} joints; at most {MAX_URDF_LINKS} of each are \
+                 allowed (MAX_URDF_LINKS)",
+                robot.links.len(),
+                robot.joints.len()
+            )));
+        }
         let materials: BTreeMap<String, [f64; 4]> = robot
             .materials
             .iter()
@@ -273,10 +481,16 @@ impl Articulation {
             }
             let origin = &j.origin;
             let parent_from_joint = Transform::from_xyz_rpy(origin.xyz.0, origin.rpy.0);
-            if !(parent_from_joint.translation.is_finite()
+            if !(all_finite(&origin.xyz.0)
+                && all_finite(&origin.rpy.0)
+                && parent_from_joint.translation.is_finite()
                 && parent_from_joint.rotation.is_finite())
             {
-                return Err(err(format!("joint `{}` has a non-finite origin", j.name)));
+                return Err(err(format!(
+                    "joint `{}` has a non-finite origin (xyz {:?}, rpy {:?}): every number must \
+                     be finite",
+                    j.name, origin.xyz.0, origin.rpy.0
+                )));
             }
             joints.push(Joint {
                 name: j.name.clone(),
@@ -379,25 +593,55 @@ fn link(l: &urdf_rs::Link, materials: &BTreeMap<String, [f64; 4]>) -> Result<Lin
             l.name
         ));
     }
+    let origin = &inertial.origin;
+    if !(all_finite(&origin.xyz.0) && all_finite(&origin.rpy.0)) {
+        return Err(format!(
+            "link `{}` has a non-finite inertial origin (xyz {:?}, rpy {:?}): every number must \
+             be finite",
+            l.name, origin.xyz.0, origin.rpy.0
+        ));
+    }
     let i = &inertial.inertia;
+    let entries = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
+    if !all_finite(&entries) {
+        return Err(format!(
+            "link `{}` has a non-finite inertia tensor (ixx={} ixy={} ixz={} iyy={} iyz={} izz={})",
+            l.name, i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz
+        ));
+    }
     let tensor = DMat3::from_cols_array(&[
         i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
     ]);
-    let link_from_inertial = Transform::from_xyz_rpy(inertial.origin.xyz.0, inertial.origin.rpy.0);
+    let link_from_inertial = Transform::from_xyz_rpy(origin.xyz.0, origin.rpy.0);
     let r = DMat3::from_quat(link_from_inertial.rotation);
     let inertia_in_link = r * tensor * r.transpose();
-    let principal = [i.ixx, i.iyy, i.izz];
-    let positive_definite = principal.iter().all(|v| v.is_finite() && *v > 0.0)
-        && tensor.determinant() > 0.0
-        && i.ixx + i.iyy >= i.izz * (1.0 - 1e-9)
-        && i.iyy + i.izz >= i.ixx * (1.0 - 1e-9)
-        && i.izz + i.ixx >= i.iyy * (1.0 - 1e-9);
-    if !positive_definite {
+    let [e1, e2, e3] = principal_moments(i.ixx, i.iyy, i.izz, i.ixy, i.ixz, i.iyz);
+    // A rigid body's principal moments are positive and each is at most the sum of the other
+    // two (equality for a flat body); a relative tolerance absorbs rounding.
+    let scale = e1.abs().max(e3.abs());
+    if !(e1 > 1e-12 * scale && e1 > 0.0) {
         return Err(format!(
-            "link `{}` has an inertia tensor that is not physical (it must be positive definite and \
-             satisfy the triangle inequality): ixx={} iyy={} izz={}",
-            l.name, i.ixx, i.iyy, i.izz
+            "link `{}` has an inertia tensor that is not positive definite: its principal \
+             moments are [{e1:.6e}, {e2:.6e}, {e3:.6e}] kg m² (ixx={} ixy={} ixz={} iyy={} \
+             iyz={} izz={}); every principal moment must be > 0",
+            l.name, i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz
         ));
+    }
+    if e1 + e2 < e3 * (1.0 - 1e-9) {
+        return Err(format!(
+            "link `{}` has an inertia tensor that is not physical: its principal moments \
+             [{e1:.6e}, {e2:.6e}, {e3:.6e}] kg m² break the triangle inequality (the largest \
+             must be at most the sum of the other two)",
+            l.name
+        ));
+    }
+    for v in &l.visual {
+        if !(all_finite(&v.origin.xyz.0) && all_finite(&v.origin.rpy.0)) {
+            return Err(format!(
+                "link `{}` has a visual with a non-finite origin (xyz {:?}, rpy {:?})",
+                l.name, v.origin.xyz.0, v.origin.rpy.0
+            ));
+        }
     }
     let visuals = l
         .visual
@@ -435,4 +679,73 @@ fn link(l: &urdf_rs::Link, materials: &BTreeMap<String, [f64; 4]>) -> Result<Lin
         inertia_in_link,
         visuals,
     })
+}
+
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}
+
+/// The eigenvalues of the symmetric matrix [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]], in
+/// increasing order (the trigonometric solution of the characteristic cubic).
+fn principal_moments(xx: f64, yy: f64, zz: f64, xy: f64, xz: f64, yz: f64) -> [f64; 3] {
+    let off = xy * xy + xz * xz + yz * yz;
+    let q = (xx + yy + zz) / 3.0;
+    let p2 = (xx - q).powi(2) + (yy - q).powi(2) + (zz - q).powi(2) + 2.0 * off;
+    if off == 0.0 || p2 == 0.0 {
+        let mut d = [xx, yy, zz];
+        d.sort_by(f64::total_cmp);
+        return d;
+    }
+    let p = (p2 / 6.0).sqrt();
+    let (a, b, c) = ((xx - q) / p, (yy - q) / p, (zz - q) / p);
+    let (d, e, f) = (xy / p, xz / p, yz / p);
+    // det(B) / 2 with B = (A − qI)/p, in [−1, 1] up to rounding.
+    let det = a * (b * c - f * f) - d * (d * c - f * e) + e * (d * f - b * e);
+    let phi = (det / 2.0).clamp(-1.0, 1.0).acos() / 3.0;
+    let largest = q + 2.0 * p * phi.cos();
+    let smallest = q + 2.0 * p * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+    let middle = 3.0 * q - largest - smallest;
+    [smallest, middle, largest]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn principal_moments_of_known_tensors() {
+        assert_eq!(
+            principal_moments(3.0, 1.0, 2.0, 0.0, 0.0, 0.0),
+            [1.0, 2.0, 3.0]
+        );
+        // a·I + b·J (J all ones): eigenvalues a (twice) and a + 3b.
+        let [l1, l2, l3] = principal_moments(1.5, 1.5, 1.5, 1.0, 1.0, 1.0);
+        for (got, want) in [(l1, 0.5), (l2, 0.5), (l3, 3.5)] {
+            assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+        }
+        // A rotated box: diag(1, 2, 3) turned 30° about z.
+        let (s, c) = 30f64.to_radians().sin_cos();
+        let (xx, yy, xy) = (
+            c * c + 2.0 * s * s,
+            s * s + 2.0 * c * c,
+            (1.0 - 2.0) * s * c,
+        );
+        let m = principal_moments(xx, yy, 3.0, xy, 0.0, 0.0);
+        for (got, want) in m.iter().zip([1.0, 2.0, 3.0]) {
+            assert!((got - want).abs() < 1e-12, "{m:?}");
+        }
+    }
+
+    #[test]
+    fn xml_nesting_skips_what_does_not_nest() {
+        let ok = r#"<?xml version="1.0"?><!-- <a><a><a> --><r><![CDATA[<a><a>]]><b x="1>2"/><c></c></r>"#;
+        assert_eq!(check_xml_nesting(ok, 2), Ok(()));
+        let deep = format!("{}{}", "<a>".repeat(5), "</a>".repeat(5));
+        assert_eq!(check_xml_nesting(&deep, 5), Ok(()));
+        let e = check_xml_nesting(&deep, 4).unwrap_err();
+        assert!(e.contains("more than 4 deep (line 1)"), "{e}");
+        let e = check_xml_nesting("<!DOCTYPE r [<!ENTITY a \"aaaa\">]><r>&a;</r>", 8).unwrap_err();
+        assert!(e.contains("entities"), "{e}");
+        assert!(check_xml_nesting("<r><!-- never closed", 8).is_err());
+    }
 }

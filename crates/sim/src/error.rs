@@ -38,4 +38,29 @@ pub enum SimError {
         /// Its value.
         value: f64,
     },
+    /// A quantity left the physical sanity limits of the scenario's `[limits]`: the car rolled
+    /// over, a wheel spins faster than the road allows, the body took a crash-test acceleration
+    /// or the car left the map. The run stopped.
+    #[error(
+        "the run left its physical limits at t = {time_s:.4} s{}: {quantity} = {value} is beyond \
+         the limit {limit} (`limits.{field}`; `--allow {allow}` or `limits.allow = [\"{allow}\"]` \
+         lifts it)",
+        corner.map(|c| format!(" at corner {c}")).unwrap_or_default()
+    )]
+    Limit {
+        /// Simulated time of the step.
+        time_s: f64,
+        /// The corner, if the quantity belongs to one.
+        corner: Option<Corner>,
+        /// What left its limit, with its unit.
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+        /// The limit in force, in the quantity's unit.
+        limit: f64,
+        /// The `[limits]` field that sets it.
+        field: &'static str,
+        /// The name that lifts it.
+        allow: &'static str,
+    },
 }

@@ -227,6 +227,13 @@ pub struct RunModel {
     pub record_every_steps: u32,
     /// The CSV the scenario asks for (resolved against the scenario file), if any.
     pub csv_path: Option<PathBuf>,
+    /// The vehicle file.
+    pub vehicle_path: PathBuf,
+    /// The `key=value` overrides the scenario was loaded with (problems with the values they
+    /// set are blamed on them, also those [`RunModel::with_valves`] finds).
+    pub overrides: Vec<(String, String)>,
+    /// The physical sanity limits every step is checked against.
+    pub limits: crate::simulation::Limits,
 }
 
 impl RunModel {
@@ -235,10 +242,62 @@ impl RunModel {
         (self.duration_secs / self.step_secs).round() as u64
     }
 
-    /// Reads, checks and compiles the scenario at `path` with `key=value` overrides.
+    /// Reads, checks and compiles the scenario at `path` with `key=value` overrides. A problem
+    /// with a value an override set names the override (`--set KEY=VALUE`) and the file.
     pub fn load(path: &Path, overrides: &[(String, String)]) -> Result<Self, SimError> {
         let loaded = ScenarioFile::load(path, overrides)?;
-        Self::compile(&loaded)
+        let mut model = Self::compile(&loaded).map_err(|e| blame(e, &loaded, overrides))?;
+        model.overrides = overrides.to_vec();
+        Ok(model)
+    }
+
+    /// Every problem compiling `loaded` meets, not only the first: the vehicle's (all of
+    /// [`VehicleModel::problems`]; then nothing that needs the vehicle is checked), the road,
+    /// the driver, and the valve controller of the scenario's mode and of every other mode
+    /// (`--valves` and `compare` build them all), each checked for the run's step.
+    pub fn problems(loaded: &LoadedScenario) -> Vec<SimError> {
+        let vehicle = match VehicleModel::compile(&loaded.vehicle) {
+            Ok(v) => v,
+            Err(_) => return VehicleModel::problems(&loaded.vehicle),
+        };
+        let file = &loaded.file;
+        let path = loaded.path.as_path();
+        let mut problems = Vec::new();
+        if let Err(e) = build_road(&file.road, file.seed, path, &vehicle) {
+            problems.push(e);
+        }
+        let initial = initial_state(file);
+        if let Err(e) = build_driver(file, path, &vehicle, &initial) {
+            problems.push(e);
+        }
+        let geometry = ecu_geometry(loaded, &vehicle);
+        let own: ValveMode = file.valves.into();
+        let mut seen = Vec::new();
+        for mode in std::iter::once(own).chain(ValveMode::ALL.into_iter().filter(|&m| m != own)) {
+            let Err(e) = checked_policy(mode, geometry, &file.controller, file.step_secs) else {
+                continue;
+            };
+            let e = controller_error(path, &loaded.vehicle.path, &e);
+            let message = e.to_string();
+            if seen.contains(&message) {
+                continue;
+            }
+            seen.push(message.clone());
+            problems.push(if mode == own {
+                e
+            } else {
+                let SimError::Spec(SpecError::Invalid { path, field, rule }) = e else {
+                    problems.push(e);
+                    continue;
+                };
+                SimError::Spec(SpecError::Invalid {
+                    path,
+                    field,
+                    rule: format!("{rule} (with --valves {})", mode.name()),
+                })
+            });
+        }
+        problems
     }
 
     /// Compiles a loaded scenario and its vehicle.
@@ -252,24 +311,17 @@ impl RunModel {
         let file = &loaded.file;
         let path = loaded.path.as_path();
         let road = build_road(&file.road, file.seed, path, &vehicle)?;
-        let initial = InitialState {
-            position_xy_m: [file.initial.x_m, file.initial.y_m],
-            yaw_rad: file.initial.yaw_deg.to_radians(),
-            speed_mps: file.initial.speed_kmh / 3.6,
-            vertical_velocity_mps: file.initial.vertical_velocity_mps,
-        };
+        let initial = initial_state(file);
         let (driver, driver_path, gates) = build_driver(file, path, &vehicle, &initial)?;
-        let e = &loaded.vehicle.file.ecu;
-        let ecu_geometry = EcuGeometry {
-            mass_kg: e.mass_kg.unwrap_or(vehicle.sprung_mass_kg),
-            cog_height_m: e.cog_height_m.unwrap_or(vehicle.design_cog_height_m),
-            wheelbase_m: e.wheelbase_m.unwrap_or(vehicle.wheelbase_m),
-            track_m: e.track_m.unwrap_or(vehicle.track_m),
-        };
+        let ecu_geometry = ecu_geometry(loaded, &vehicle);
         let controller_spec = file.controller;
-        let valves = ValvePolicy::new(file.valves.into(), ecu_geometry, &controller_spec)
-            .and_then(|v| v.controller.validate_for_dt(file.step_secs).map(|()| v))
-            .map_err(|e| controller_error(path, &loaded.vehicle.path, &e))?;
+        let valves = checked_policy(
+            file.valves.into(),
+            ecu_geometry,
+            &controller_spec,
+            file.step_secs,
+        )
+        .map_err(|e| controller_error(path, &loaded.vehicle.path, &e))?;
         Ok(Self {
             name: file.name.clone(),
             description: file.description.clone(),
@@ -292,24 +344,109 @@ impl RunModel {
                 .csv
                 .as_ref()
                 .map(|p| airride_spec::resolve(path, p)),
+            vehicle_path: loaded.vehicle.path.clone(),
+            overrides: Vec::new(),
+            limits: crate::simulation::Limits::from_spec(&file.limits),
         })
     }
 
-    /// The same run with another valve mode (the scenario's controller parameters kept).
+    /// The same run with another valve mode (the scenario's controller parameters kept),
+    /// checked as the scenario's own mode is (the parameters, and the filters for the run's
+    /// step); a problem names the scenario file and the `controller.` field, or the override
+    /// that set it.
     pub fn with_valves(&self, mode: ValveMode) -> Result<Self, SimError> {
-        let valves = ValvePolicy::new(mode, self.ecu_geometry, &self.controller_spec)
-            .map_err(|e| controller_error(&self.scenario_path, &self.scenario_path, &e))?;
+        let valves = self.valve_policy(mode)?;
         Ok(Self {
             valves,
             ..self.clone()
         })
     }
+
+    /// The valve policy of `mode` with the scenario's controller parameters, checked for the
+    /// run's step.
+    pub fn valve_policy(&self, mode: ValveMode) -> Result<ValvePolicy, SimError> {
+        checked_policy(
+            mode,
+            self.ecu_geometry,
+            &self.controller_spec,
+            self.step_secs,
+        )
+        .map_err(|e| {
+            let e = controller_error(&self.scenario_path, &self.vehicle_path, &e);
+            blame_paths(e, &self.scenario_path, &self.vehicle_path, &self.overrides)
+        })
+    }
+}
+
+/// The policy of `mode`, with its filters checked for steps of `step_secs`.
+fn checked_policy(
+    mode: ValveMode,
+    geometry: EcuGeometry,
+    spec: &ControllerSpec,
+    step_secs: f64,
+) -> Result<ValvePolicy, ControlError> {
+    let policy = ValvePolicy::new(mode, geometry, spec)?;
+    policy.controller.validate_for_dt(step_secs)?;
+    Ok(policy)
+}
+
+fn initial_state(file: &ScenarioFile) -> InitialState {
+    InitialState {
+        position_xy_m: [file.initial.x_m, file.initial.y_m],
+        yaw_rad: file.initial.yaw_deg.to_radians(),
+        speed_mps: file.initial.speed_kmh / 3.6,
+        vertical_velocity_mps: file.initial.vertical_velocity_mps,
+    }
+}
+
+/// What the ECU's estimate knows of the car: the vehicle file's `[ecu]`, the model otherwise.
+fn ecu_geometry(loaded: &LoadedScenario, vehicle: &VehicleModel) -> EcuGeometry {
+    let e = &loaded.vehicle.file.ecu;
+    EcuGeometry {
+        mass_kg: e.mass_kg.unwrap_or(vehicle.sprung_mass_kg),
+        cog_height_m: e.cog_height_m.unwrap_or(vehicle.design_cog_height_m),
+        wheelbase_m: e.wheelbase_m.unwrap_or(vehicle.wheelbase_m),
+        track_m: e.track_m.unwrap_or(vehicle.track_m),
+    }
+}
+
+/// A compile problem blamed on the override that set its field, if one did.
+fn blame(e: SimError, loaded: &LoadedScenario, overrides: &[(String, String)]) -> SimError {
+    blame_paths(e, &loaded.path, &loaded.vehicle.path, overrides)
+}
+
+fn blame_paths(
+    e: SimError,
+    scenario: &Path,
+    vehicle: &Path,
+    overrides: &[(String, String)],
+) -> SimError {
+    let SimError::Spec(spec) = e else {
+        return e;
+    };
+    let blamed = match spec.path() {
+        Some(p) if p == scenario => {
+            let own: Vec<(String, String)> = overrides
+                .iter()
+                .filter(|(k, _)| !k.starts_with("vehicle."))
+                .cloned()
+                .collect();
+            spec.blame_overrides(&own, "")
+        }
+        Some(p) if p == vehicle => spec.blame_overrides(overrides, "vehicle."),
+        _ => spec,
+    };
+    SimError::Spec(blamed)
 }
 
 /// A controller parameter error, named as in the scenario's `[controller]` section or the
 /// vehicle's `[ecu]` section.
 fn controller_error(scenario: &Path, vehicle: &Path, e: &ControlError) -> SimError {
-    let message = e.to_string();
+    // The rule follows the file's field name: `controller.t2_n` = 400 must be …
+    let message = match e {
+        ControlError::Parameter { value, rule, .. } => format!("= {value} {rule}"),
+        other => other.to_string(),
+    };
     let param = match e {
         ControlError::Parameter { parameter, .. } => *parameter,
         _ => "controller",
@@ -474,8 +611,8 @@ fn build_driver(
         let path = path.to_owned();
         let prefix = prefix.to_owned();
         move |e: DriverError| {
-            let field = format!("{prefix}.{}", e.field());
-            SimError::Spec(SpecError::invalid(&path, field, e.to_string()))
+            let field = format!("{prefix}.{}", file_field(e.field()));
+            SimError::Spec(SpecError::invalid(&path, field, driver_rule(&e)))
         }
     };
     let deg = 1f64.to_radians();
@@ -638,6 +775,40 @@ fn build_driver(
     let driver = Driver::new(lateral, longitudinal).map_err(err("driver"))?;
     Ok((driver, driver_path, gates))
 }
+
+/// The scenario file's name for a parameter of the driver crate's signal builders (the rest
+/// are spelled alike).
+fn file_field(field: &str) -> String {
+    let (head, tail) = match field.find(['.', '[']) {
+        Some(i) => field.split_at(i),
+        None => (field, ""),
+    };
+    let head = match head {
+        "t0_s" => "start_s",
+        "freq_hz" => "frequency_hz",
+        "n_phases" => "phases",
+        "amplitude" => "steering_wheel_deg",
+        other => other,
+    };
+    format!("{head}{tail}")
+}
+
+/// The rule a driver error states, phrased to follow the field name (the driver crate's own
+/// message starts with its name for the field).
+fn driver_rule(e: &DriverError) -> String {
+    match e {
+        DriverError::InvalidField { value, rule, .. } => format!("= {value} must be {rule}"),
+        DriverError::TooMany { count, max, .. } => {
+            format!(
+                "would need {count} table points, more than the limit of {max} (MAX_TABLE_POINTS)"
+            )
+        }
+        other => other.to_string(),
+    }
+}
+
+// The file layer checks the same table budget the driver crate enforces.
+const _: () = assert!(airride_spec::MAX_TABLE_POINTS == airride_driver::MAX_TABLE_POINTS);
 
 /// Speed-controller gains for this car: the plant's full-throttle and full-brake accelerations
 /// follow from its torques, mass and wheel radius.

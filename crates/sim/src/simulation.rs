@@ -4,6 +4,7 @@ use std::sync::Arc;
 
 use airride_control::{ControllerState, CornerReport, EcuInputs};
 use airride_driver::{DriverInputs, DriverState, VehicleObservation};
+use airride_spec::{LimitName, LimitsSpec};
 use airride_spring::{AirSpringState, StrutForces};
 use airride_tire::TireState;
 use rapier3d_f64::glamx::{DQuat, DVec3};
@@ -71,6 +72,51 @@ impl StageClock for NoClock {
     fn lap(&mut self, _stage: Stage) {}
 }
 
+/// The physical sanity limits a run is held to, compiled from the scenario's `[limits]`: SI
+/// units and radians; a lifted limit is infinite. A step that leaves one stops the run with
+/// [`SimError::Limit`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Largest |roll| [rad].
+    pub max_roll_rad: f64,
+    /// Largest |pitch| [rad].
+    pub max_pitch_rad: f64,
+    /// Largest |a| of the sprung CoG, gravity not included [m/s²].
+    pub max_body_accel_mps2: f64,
+    /// Largest |x|, |y|, |z| of the CoG [m].
+    pub max_position_m: f64,
+    /// `k` of the wheel-spin rule |ω|·r ≤ k·|v| + v₀.
+    pub wheel_spin_speed_ratio: f64,
+    /// `v₀` of the wheel-spin rule [m/s].
+    pub wheel_spin_margin_mps: f64,
+}
+
+impl Limits {
+    /// Compiles the `[limits]` table (its `allow` list lifts limits by name).
+    pub fn from_spec(spec: &LimitsSpec) -> Self {
+        let lifted = |name: LimitName, v: f64| {
+            if spec.allows(name) { f64::INFINITY } else { v }
+        };
+        Self {
+            max_roll_rad: lifted(LimitName::Rollover, spec.max_roll_deg.to_radians()),
+            max_pitch_rad: lifted(LimitName::Rollover, spec.max_pitch_deg.to_radians()),
+            max_body_accel_mps2: lifted(
+                LimitName::Acceleration,
+                spec.max_body_accel_g * GRAVITY_MPS2,
+            ),
+            max_position_m: lifted(LimitName::Position, spec.max_position_m),
+            wheel_spin_speed_ratio: lifted(LimitName::WheelSpin, spec.wheel_spin_speed_ratio),
+            wheel_spin_margin_mps: lifted(LimitName::WheelSpin, spec.wheel_spin_margin_mps),
+        }
+    }
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self::from_spec(&LimitsSpec::default())
+    }
+}
+
 /// A running simulation: the immutable run model and everything that advances in time.
 #[derive(Debug)]
 pub struct Simulation {
@@ -86,6 +132,8 @@ pub struct Simulation {
     controller: ControllerState,
     cog_velocity_prev: DVec3,
     axle_vz_prev: [f64; 2],
+    /// Each tire's effective rolling radius under its static load [m] (the wheel-spin limit).
+    rolling_radius_m: PerCorner<f64>,
     time_s: f64,
     steps_done: u64,
     steps_total: u64,
@@ -123,17 +171,17 @@ impl Simulation {
         // Rolling start: the body at the initial speed, each wheel spinning at the tire's
         // effective rolling radius under its static load.
         let velocity = yaw * DVec3::new(init.speed_mps, 0.0, init.vertical_velocity_mps);
+        let rolling_radius_m = PerCorner::from_fn(|c| {
+            let deflection =
+                vehicle.static_tire_load_n[c] / vehicle.tire.vertical_stiffness_n_per_m;
+            airride_tire::effective_rolling_radius_m(&vehicle.tire, deflection)
+        });
         {
-            let rolling_radius = |c: Corner| {
-                let deflection =
-                    vehicle.static_tire_load_n[c] / vehicle.tire.vertical_stiffness_n_per_m;
-                airride_tire::effective_rolling_radius_m(&vehicle.tire, deflection)
-            };
             let spins: Vec<(usize, f64)> = Corner::ALL
                 .iter()
                 .filter_map(|&c| {
                     physics.joint_dofs[vehicle.corners[c].spin_joint]
-                        .map(|dof| (dof, init.speed_mps / rolling_radius(c)))
+                        .map(|dof| (dof, init.speed_mps / rolling_radius_m[c]))
                 })
                 .collect();
             let mut gv = physics.multibody_mut().generalized_velocity_mut();
@@ -156,6 +204,7 @@ impl Simulation {
         let mut sim = Self {
             cog_velocity_prev: kin.cog_velocity,
             axle_vz_prev: [kin.cog_velocity.z; 2],
+            rolling_radius_m,
             run,
             physics,
             kin,
@@ -403,6 +452,95 @@ impl Simulation {
             let f = tires[c].force;
             if !f.is_finite() {
                 return Err(bad("tires", Some(c), "tire force [N]", f.length()));
+            }
+        }
+        self.check_limits()
+    }
+
+    /// The physical sanity limits (`[limits]`): every value here is finite (checked first), so
+    /// a comparison that fails means the value is beyond its limit.
+    fn check_limits(&self) -> Result<(), SimError> {
+        let limits = &self.run.limits;
+        let beyond =
+            |corner, quantity, value: f64, limit: f64, field, allow: LimitName| SimError::Limit {
+                time_s: self.time_s,
+                corner,
+                quantity,
+                value,
+                // Shown to 12 digits: a limit of 60° comes back from radians as 59.99999999999999.
+                limit: format!("{limit:.11e}").parse().unwrap_or(limit),
+                field,
+                allow: allow.name(),
+            };
+        let k = &self.kin;
+        // Position: the car has left any road a scenario can describe.
+        for (q, v) in [
+            ("CoG |x| [m]", k.cog.x),
+            ("CoG |y| [m]", k.cog.y),
+            ("CoG |z| [m]", k.cog.z),
+        ] {
+            if v.abs() > limits.max_position_m {
+                let (value, limit) = (v.abs(), limits.max_position_m);
+                return Err(beyond(
+                    None,
+                    q,
+                    value,
+                    limit,
+                    "max_position_m",
+                    LimitName::Position,
+                ));
+            }
+        }
+        // Roll and pitch: past the tipping angle the car is rolling over.
+        let (roll, pitch, _) = k.roll_pitch_yaw();
+        let deg = f64::to_degrees;
+        for (q, v, limit, field) in [
+            ("|roll| [deg]", roll, limits.max_roll_rad, "max_roll_deg"),
+            (
+                "|pitch| [deg]",
+                pitch,
+                limits.max_pitch_rad,
+                "max_pitch_deg",
+            ),
+        ] {
+            if !(v.abs() <= limit) {
+                let (value, limit) = (deg(v.abs()), deg(limit));
+                return Err(beyond(None, q, value, limit, field, LimitName::Rollover));
+            }
+        }
+        // Body acceleration over this step (what the record's ax, ay, az hold), gravity not
+        // included.
+        let accel = ((k.cog_velocity - self.cog_velocity_prev) / self.physics.dt_secs()).length();
+        if !(accel <= limits.max_body_accel_mps2) {
+            let g = GRAVITY_MPS2;
+            return Err(beyond(
+                None,
+                "|CoG acceleration| [g]",
+                accel / g,
+                limits.max_body_accel_mps2 / g,
+                "max_body_accel_g",
+                LimitName::Acceleration,
+            ));
+        }
+        // Wheel spin: the tire surface may run faster than the road only within the margin
+        // (wheelspin at launch, a locked wheel is 0).
+        for c in Corner::ALL {
+            let kc = &k.corners[c];
+            let surface = kc.wheel_spin_radps.abs() * self.rolling_radius_m[c];
+            let (ratio, margin) = (limits.wheel_spin_speed_ratio, limits.wheel_spin_margin_mps);
+            if ratio.is_infinite() || margin.is_infinite() {
+                break; // lifted (and ∞·0 would be NaN)
+            }
+            let allowed = ratio * kc.wheel_centre_velocity.length() + margin;
+            if !(surface <= allowed) {
+                return Err(beyond(
+                    Some(c),
+                    "tire surface speed |ω|·r [m/s] (limit: k·|v_wheel| + v₀)",
+                    surface,
+                    allowed,
+                    "wheel_spin_margin_mps",
+                    LimitName::WheelSpin,
+                ));
             }
         }
         Ok(())

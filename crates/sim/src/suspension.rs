@@ -1,6 +1,7 @@
 //! Stage 4: strut forces. Each corner's valve acts on the spring at this step's stroke, then
-//! the spring, damper and end-stop forces are evaluated (design note §10: the stroke used for
-//! the volume is the one the mechanics just produced).
+//! the spring, damper and end-stop forces are evaluated (`docs/model/air-spring.md`, "The
+//! bracketed implicit update": the stroke used for the volume is the one the mechanics just
+//! produced).
 
 use airride_spring::{AirSpringState, StrutForces};
 

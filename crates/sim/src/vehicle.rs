@@ -3,10 +3,11 @@
 
 use std::path::Path;
 
+use airride_control::EcuGeometry;
 use airride_spec::{
     DriveLayoutSpec, LoadedVehicle, SpecError, TireModelSpec, ValveFlowSpec, VehicleFile,
 };
-use airride_spring::{AirSpringParams, Damper, EndStop, Strut, ValveFlow};
+use airride_spring::{AirSpringParams, Damper, EndStop, StopEnd, Strut, ValveFlow};
 use airride_tire::TireParams;
 use rapier3d_f64::glamx::DVec3;
 
@@ -272,9 +273,16 @@ impl VehicleModel {
             let spin_name = corner_name(&names.wheel, corner);
             let spin_joint = joint_named(format!("joints.wheel.{key}"), spin_name)?;
             let wj = &articulation.joints[spin_joint];
-            if !matches!(wj.kind, JointKind::Continuous | JointKind::Revolute { .. }) {
+            if !matches!(wj.kind, JointKind::Continuous) {
+                let kind = match wj.kind {
+                    JointKind::Prismatic { .. } => "prismatic",
+                    JointKind::Revolute { .. } => "revolute (its limits would lock the wheel)",
+                    JointKind::Fixed => "fixed",
+                    JointKind::Continuous => "continuous",
+                };
                 return Err(urdf_err(format!(
-                    "wheel joint `{spin_name}` must be continuous"
+                    "wheel joint `{spin_name}` must be continuous (a wheel spins without limit); \
+                     it is {kind}"
                 )));
             }
             let expected_parent = knuckle_link.unwrap_or(carrier_link);
@@ -466,6 +474,36 @@ fn build_struts(
     corners: &PerCorner<CornerLayout>,
     loads: &PerCorner<f64>,
 ) -> Result<PerCorner<Strut>, SimError> {
+    let params = air_spring_params(file);
+    let damper = Damper {
+        compression_n_s_per_m: file.damper.compression_n_s_per_m,
+        rebound_n_s_per_m: file.damper.rebound_n_s_per_m,
+    };
+    let stop = |e: &airride_spec::EndStopSpec| EndStop {
+        engage_stroke_m: e.engage_stroke_m,
+        linear_n_per_m: e.linear_n_per_m,
+        cubic_n_per_m3: e.cubic_n_per_m3,
+    };
+    let mut struts = Vec::with_capacity(4);
+    for corner in Corner::ALL {
+        let mut p = params;
+        (p.stroke_min_m, p.stroke_max_m) = corners[corner].travel_m;
+        let strut = Strut::new(
+            p,
+            loads[corner],
+            damper,
+            stop(&file.bump_stop),
+            stop(&file.rebound_stop),
+        )
+        .map_err(|e| spring_error(path, corner, &e))?;
+        struts.push(strut);
+    }
+    Ok(PerCorner([struts[0], struts[1], struts[2], struts[3]]))
+}
+
+/// The air spring of the vehicle file (the stroke range the spring crate's default until the
+/// URDF's joint limits set it).
+fn air_spring_params(file: &VehicleFile) -> AirSpringParams {
     let s = &file.air_spring;
     let defaults = AirSpringParams::default();
     let mut params = AirSpringParams {
@@ -495,48 +533,107 @@ fn build_struts(
         .laminar_pressure_ratio
         .unwrap_or(dv.laminar_pressure_ratio);
     params.valve.response_time_secs = v.response_time_secs.unwrap_or(dv.response_time_secs);
-    let damper = Damper {
-        compression_n_s_per_m: file.damper.compression_n_s_per_m,
-        rebound_n_s_per_m: file.damper.rebound_n_s_per_m,
+    params
+}
+
+/// A spring-crate parameter error, named as in the vehicle file's sections.
+fn spring_error(path: &Path, corner: Corner, e: &airride_spring::ParamError) -> SimError {
+    let field = match e.parameter {
+        "stroke_min_m" | "stroke_max_m" => format!(
+            "joints.suspension.{} (the URDF joint limit sets `{}`)",
+            corner.key(),
+            e.parameter
+        ),
+        "static_load_n" => "the corner's static load".to_owned(),
+        p if p.starts_with("damper.")
+            || p.starts_with("bump_stop.")
+            || p.starts_with("rebound_stop.") =>
+        {
+            p.to_owned()
+        }
+        p => format!("air_spring.{p}"),
     };
-    let stop = |e: &airride_spec::EndStopSpec| EndStop {
-        engage_stroke_m: e.engage_stroke_m,
-        linear_n_per_m: e.linear_n_per_m,
-        cubic_n_per_m3: e.cubic_n_per_m3,
-    };
-    let mut struts = Vec::with_capacity(4);
-    for corner in Corner::ALL {
-        let mut p = params;
-        (p.stroke_min_m, p.stroke_max_m) = corners[corner].travel_m;
-        let strut = Strut::new(
-            p,
-            loads[corner],
-            damper,
-            stop(&file.bump_stop),
-            stop(&file.rebound_stop),
-        )
-        .map_err(|e| {
-            // Field names of the spring crate map onto the vehicle file's sections.
-            let field = match e.parameter {
-                "stroke_min_m" | "stroke_max_m" => format!(
-                    "joints.suspension.{} (the URDF joint limit sets `{}`)",
-                    corner.key(),
-                    e.parameter
-                ),
-                "static_load_n" => "the corner's static load".to_owned(),
-                p if p.starts_with("damper.")
-                    || p.starts_with("bump_stop.")
-                    || p.starts_with("rebound_stop.") =>
-                {
-                    p.to_owned()
-                }
-                p => format!("air_spring.{p}"),
+    invalid(path, field, format!("= {} {}", e.value, e.rule))
+}
+
+impl VehicleModel {
+    /// Every problem compiling `loaded` meets, not only the first: the air spring, the damper,
+    /// each end stop, the tire and the ECU's estimate are checked on their own (each reports
+    /// its first problem), then the URDF and the roles it plays (their first problem). What
+    /// [`Self::compile`] would refuse is here, and nothing else.
+    pub fn problems(loaded: &LoadedVehicle) -> Vec<SimError> {
+        let file = &loaded.file;
+        let path = loaded.path.as_path();
+        let mut problems = Vec::new();
+        let corner = Corner::FrontLeft;
+        let damper = Damper {
+            compression_n_s_per_m: file.damper.compression_n_s_per_m,
+            rebound_n_s_per_m: file.damper.rebound_n_s_per_m,
+        };
+        if let Err(e) = damper.validate() {
+            problems.push(spring_error(path, corner, &e));
+        }
+        for (stop, end) in [
+            (&file.bump_stop, StopEnd::Bump),
+            (&file.rebound_stop, StopEnd::Rebound),
+        ] {
+            let stop = EndStop {
+                engage_stroke_m: stop.engage_stroke_m,
+                linear_n_per_m: stop.linear_n_per_m,
+                cubic_n_per_m3: stop.cubic_n_per_m3,
             };
-            invalid(path, field, format!("= {} {}", e.value, e.rule))
-        })?;
-        struts.push(strut);
+            if let Err(e) = stop.validate(end) {
+                problems.push(spring_error(path, corner, &e));
+            }
+        }
+        if let Err(e) = air_spring_params(file).validate() {
+            problems.push(spring_error(path, corner, &e));
+        }
+        if let Err(e) = build_tire(file, path) {
+            problems.push(e);
+        }
+        let e = &file.ecu;
+        let model = Self::compile(loaded);
+        let geometry = match &model {
+            Ok(m) => EcuGeometry {
+                mass_kg: e.mass_kg.unwrap_or(m.sprung_mass_kg),
+                cog_height_m: e.cog_height_m.unwrap_or(m.design_cog_height_m),
+                wheelbase_m: e.wheelbase_m.unwrap_or(m.wheelbase_m),
+                track_m: e.track_m.unwrap_or(m.track_m),
+            },
+            // Without the model only the values the file gives can be checked.
+            Err(_) => EcuGeometry {
+                mass_kg: e.mass_kg.unwrap_or(1.0),
+                cog_height_m: e.cog_height_m.unwrap_or(1.0),
+                wheelbase_m: e.wheelbase_m.unwrap_or(1.0),
+                track_m: e.track_m.unwrap_or(1.0),
+            },
+        };
+        if let Err(err) = geometry.validate() {
+            let parameter = match &err {
+                airride_control::ControlError::Parameter { parameter, .. } => *parameter,
+                _ => "ecu",
+            };
+            let field = format!(
+                "ecu.{}",
+                parameter.strip_prefix("geometry.").unwrap_or(parameter)
+            );
+            let rule = match &err {
+                airride_control::ControlError::Parameter { value, rule, .. } => {
+                    format!("= {value} {rule}")
+                }
+                other => other.to_string(),
+            };
+            problems.push(invalid(path, field, rule));
+        }
+        if let Err(e) = model {
+            let message = e.to_string();
+            if !problems.iter().any(|p| p.to_string() == message) {
+                problems.push(e);
+            }
+        }
+        problems
     }
-    Ok(PerCorner([struts[0], struts[1], struts[2], struts[3]]))
 }
 
 fn build_tire(file: &VehicleFile, path: &Path) -> Result<TireParams, SimError> {

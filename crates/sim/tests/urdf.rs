@@ -84,3 +84,120 @@ fn two_roots_and_malformed_xml_are_errors() {
     let e = parse("<robot name=\"r\"><link name=\"a\">").unwrap_err();
     assert!(e.contains("not a valid URDF"), "{e}");
 }
+
+#[test]
+fn an_indefinite_inertia_with_a_plausible_diagonal_is_an_error() {
+    // a·I + b·J with a = −0.5, b = 7/6: eigenvalues 3, −0.5, −0.5. The diagonal is positive,
+    // the determinant positive and the diagonal meets the triangle inequality: only the
+    // eigenvalues show it is not a body's inertia.
+    let joint = r#"<joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>"#;
+    let d = 2.0 / 3.0;
+    let b = 7.0 / 6.0;
+    let bad = format!(
+        r#"<inertial><mass value="10"/><inertia ixx="{d}" ixy="{b}" ixz="{b}" iyy="{d}" iyz="{b}" izz="{d}"/></inertial>"#
+    );
+    let e = parse(&two_links(joint, &bad)).unwrap_err();
+    assert!(
+        e.contains("car.urdf")
+            && e.contains("link `b` has an inertia tensor that is not positive definite")
+            && e.contains("every principal moment must be > 0"),
+        "{e}"
+    );
+    // Positive definite but off-diagonal: accepted (a box turned about z).
+    let turned = r#"<inertial><mass value="10"/><inertia ixx="1.25" ixy="-0.4330127018922193" ixz="0" iyy="1.75" iyz="0" izz="3"/></inertial>"#;
+    parse(&two_links(joint, turned)).expect("a rotated physical tensor");
+}
+
+#[test]
+fn principal_moments_must_meet_the_triangle_inequality() {
+    let joint = r#"<joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>"#;
+    let bad = LINK.replace("izz=\"1\"", "izz=\"2.5\"");
+    let e = parse(&two_links(joint, &bad)).unwrap_err();
+    assert!(
+        e.contains("link `b`") && e.contains("break the triangle inequality"),
+        "{e}"
+    );
+}
+
+#[test]
+fn non_finite_inertial_and_joint_origins_are_errors() {
+    let joint = r#"<joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>"#;
+    let nan_com = LINK.replace(
+        "<inertial>",
+        r#"<inertial><origin xyz="NaN 0 0" rpy="0 0 0"/>"#,
+    );
+    let e = parse(&two_links(joint, &nan_com)).unwrap_err();
+    assert!(
+        e.contains("link `b` has a non-finite inertial origin"),
+        "{e}"
+    );
+    let inf_rpy = LINK.replace(
+        "<inertial>",
+        r#"<inertial><origin xyz="0 0 0" rpy="0 inf 0"/>"#,
+    );
+    let e = parse(&two_links(joint, &inf_rpy)).unwrap_err();
+    assert!(
+        e.contains("link `b` has a non-finite inertial origin"),
+        "{e}"
+    );
+    let nan_joint = r#"<joint name="j" type="fixed"><origin xyz="0 NaN 0"/><parent link="a"/><child link="b"/></joint>"#;
+    let e = parse(&two_links(nan_joint, LINK)).unwrap_err();
+    assert!(e.contains("joint `j` has a non-finite origin"), "{e}");
+}
+
+#[test]
+fn deep_xml_is_refused_before_it_is_parsed() {
+    // 20 000 nested elements overflowed the parser's stack (exit 134).
+    let n = 20_000;
+    let deep = format!(
+        r#"<robot name="r">{}{}</robot>"#,
+        "<a>".repeat(n),
+        "</a>".repeat(n)
+    );
+    let e = parse(&deep).unwrap_err();
+    assert!(
+        e.contains("car.urdf")
+            && e.contains("nests XML elements more than 64 deep")
+            && e.contains("MAX_XML_DEPTH"),
+        "{e}"
+    );
+    assert_eq!(airride_sim::articulation::MAX_XML_DEPTH, 64);
+}
+
+#[test]
+fn an_oversized_urdf_is_refused() {
+    let huge = format!(
+        "<robot name=\"r\"><!-- {} --></robot>",
+        " ".repeat(airride_sim::articulation::MAX_URDF_BYTES as usize)
+    );
+    let e = parse(&huge).unwrap_err();
+    assert!(e.contains("MAX_URDF_BYTES"), "{e}");
+}
+
+#[test]
+fn a_mesh_that_is_not_a_regular_file_is_refused_unread() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("urdf-mesh");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("car.urdf");
+    std::fs::write(
+        &urdf,
+        format!(
+            r#"<robot name="r"><link name="a">{LINK}<visual><geometry><mesh filename="package://zero.stl"/></geometry></visual></link></robot>"#
+        ),
+    )
+    .unwrap();
+    // A directory stands for any non-regular file (a symlink to /dev/zero is tested through
+    // the binary).
+    std::fs::create_dir_all(dir.join("zero.stl")).unwrap();
+    let e = Articulation::load(&urdf).unwrap_err().to_string();
+    assert!(
+        e.contains("link `a` has a visual mesh `package://zero.stl`")
+            && e.contains("is not a regular file"),
+        "{e}"
+    );
+    let e = airride_sim::articulation::read_mesh(&dir.join("zero.stl"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not a regular file"), "{e}");
+}

@@ -2,6 +2,8 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
+use crate::budget::MAX_TABLE_POINTS;
+
 /// Something is wrong with an input file. Every variant names the file; the ones about content
 /// name the field (as a dotted path, `air_spring.valve.port_diameter_m`) and the rule broken.
 #[derive(Debug, Error)]
@@ -34,12 +36,25 @@ pub enum SpecError {
         rule: String,
     },
     /// A `key=value` override does not apply to the file.
-    #[error("override `{assignment}`: {rule}")]
+    #[error("--set {assignment}: {rule}")]
     Override {
         /// The override as given.
         assignment: String,
         /// What is wrong with it.
         rule: String,
+    },
+    /// A `--set KEY=VALUE` override gave a field a value the file cannot take: the problem as
+    /// it would be reported for the file, blamed on the override.
+    #[error("--set {assignment} (applied to {}): {problem}", path.display())]
+    FromOverride {
+        /// The override as given, `KEY=VALUE`.
+        assignment: String,
+        /// The file it applies to.
+        path: PathBuf,
+        /// The field it set, dotted as in the file.
+        field: String,
+        /// The problem: the field and the rule (or the parser's message).
+        problem: String,
     },
 }
 
@@ -50,6 +65,63 @@ impl SpecError {
             path: path.to_owned(),
             field: field.into(),
             rule: rule.into(),
+        }
+    }
+
+    /// The file the problem is in, if it names one.
+    pub fn path(&self) -> Option<&Path> {
+        match self {
+            Self::Read { path, .. }
+            | Self::Parse { path, .. }
+            | Self::Invalid { path, .. }
+            | Self::FromOverride { path, .. } => Some(path),
+            Self::Override { .. } => None,
+        }
+    }
+
+    /// The dotted field the problem is about, if it names one (`road.obstacles[1].height_m`).
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            Self::Invalid { field, .. } | Self::FromOverride { field, .. } => Some(field),
+            Self::Parse { message, .. } => message
+                .rsplit_once("\nin `")
+                .and_then(|(_, rest)| rest.strip_suffix('`')),
+            Self::Read { .. } | Self::Override { .. } => None,
+        }
+    }
+
+    /// The same problem blamed on the `--set` override that set its field, if one did: the
+    /// last of `overrides` whose key, less `key_prefix` (`vehicle.` for the vehicle file), is
+    /// the field, a table holding it, or a field inside it.
+    #[must_use]
+    pub fn blame_overrides(self, overrides: &[(String, String)], key_prefix: &str) -> Self {
+        let (path, problem) = match &self {
+            Self::Invalid { path, field, rule } => (path.clone(), format!("`{field}` {rule}")),
+            Self::Parse { path, message } => (path.clone(), message.clone()),
+            _ => return self,
+        };
+        let Some(field) = self.field().map(str::to_owned) else {
+            return self;
+        };
+        let hit = overrides.iter().rev().find(|(key, _)| {
+            key.strip_prefix(key_prefix).is_some_and(|k| {
+                let within = |outer: &str, inner: &str| {
+                    inner == outer
+                        || inner
+                            .strip_prefix(outer)
+                            .is_some_and(|r| r.starts_with('.') || r.starts_with('['))
+                };
+                within(k, &field) || within(&field, k)
+            })
+        });
+        match hit {
+            Some((key, value)) => Self::FromOverride {
+                assignment: format!("{key}={value}"),
+                path,
+                field,
+                problem,
+            },
+            None => self,
         }
     }
 }
@@ -115,12 +187,21 @@ impl<'a> Checker<'a> {
         );
     }
 
-    /// A time table: same lengths, at least one entry, strictly increasing finite times.
+    /// A time table: same lengths, at least one entry and at most [`MAX_TABLE_POINTS`],
+    /// strictly increasing finite times.
     pub fn table(&mut self, field: &str, times: &[f64], values: &[f64]) {
         self.require(
             !times.is_empty(),
             format!("{field}.times_s"),
             "must have at least one entry",
+        );
+        self.require(
+            times.len() <= MAX_TABLE_POINTS,
+            format!("{field}.times_s"),
+            format!(
+                "has {} entries, more than the limit of {MAX_TABLE_POINTS} (MAX_TABLE_POINTS)",
+                times.len()
+            ),
         );
         self.require(
             times.len() == values.len(),

@@ -7,6 +7,10 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::budget::{
+    MAX_EVENT_TIME_S, MAX_OBSTACLE_EXTENT_M, MAX_OBSTACLES, MAX_ROAD_LENGTH_M,
+    MAX_STEERING_FREQUENCY_HZ, MAX_STEPS, MAX_TABLE_POINTS,
+};
 use crate::error::{Checker, SpecError};
 use crate::load::{from_table, read_table, resolve, set_override};
 
@@ -43,7 +47,8 @@ impl ValveModeSpec {
 }
 
 /// Valve-controller parameters. Each is optional: omitted ones take the chosen configuration's
-/// defaults (controller.md: T1 300 N, T2 150 N, T3 300 N, 4 / 0.4 Hz, 100 ms, 2 mm, 0.5 s).
+/// defaults (`docs/model/controllers.md`, "Switches and defaults": T1 300 N, T2 150 N, T3 300 N,
+/// 4 / 0.4 Hz, 100 ms, 2 mm, 0.5 s).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
@@ -180,9 +185,9 @@ pub enum ObstacleSpec {
     },
 }
 
-/// How the left and right tracks of a random road relate.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
+/// How the left and right tracks of a random road relate: `"independent"`, `"identical"` or a
+/// coefficient in [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum CorrelationSpec {
     /// Two independent profiles (default).
     #[default]
@@ -190,8 +195,38 @@ pub enum CorrelationSpec {
     /// The same profile under both tracks.
     Identical,
     /// Partly correlated, with coefficient ρ in [0, 1].
-    #[serde(untagged)]
     Coefficient(f64),
+}
+
+impl<'de> Deserialize<'de> for CorrelationSpec {
+    // By hand rather than `untagged`, whose error ("did not match any variant") does not say
+    // what is allowed.
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Correlation;
+        impl serde::de::Visitor<'_> for Correlation {
+            type Value = CorrelationSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("`independent`, `identical` or a correlation coefficient in [0, 1]")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                match v {
+                    "independent" => Ok(CorrelationSpec::Independent),
+                    "identical" => Ok(CorrelationSpec::Identical),
+                    _ => Err(E::invalid_value(serde::de::Unexpected::Str(v), &self)),
+                }
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Self::Value, E> {
+                Ok(CorrelationSpec::Coefficient(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Self::Value, E> {
+                Ok(CorrelationSpec::Coefficient(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Self::Value, E> {
+                Ok(CorrelationSpec::Coefficient(v as f64))
+            }
+        }
+        deserializer.deserialize_any(Correlation)
+    }
 }
 
 /// The road.
@@ -433,6 +468,9 @@ pub struct ScenarioFile {
     /// The outputs.
     #[serde(default)]
     pub output: OutputSpec,
+    /// The physical sanity limits of the run (roll, pitch, acceleration, wheel spin, position).
+    #[serde(default)]
+    pub limits: crate::LimitsSpec,
 }
 
 fn default_step() -> f64 {
@@ -460,22 +498,42 @@ impl ScenarioFile {
     pub fn load(path: &Path, overrides: &[(String, String)]) -> Result<LoadedScenario, SpecError> {
         let mut table = read_table(path)?;
         let mut vehicle_overrides = Vec::new();
+        let mut scenario_overrides = Vec::new();
         for (key, value) in overrides {
             match key.strip_prefix("vehicle.") {
                 Some(rest) => vehicle_overrides.push((rest.to_owned(), value.clone())),
-                None => set_override(&mut table, key, value)?,
+                None => {
+                    set_override(&mut table, key, value)?;
+                    scenario_overrides.push((key.clone(), value.clone()));
+                }
             }
         }
-        let file: ScenarioFile = from_table(path, table)?;
+        let blame = |e: SpecError| e.blame_overrides(&scenario_overrides, "");
+        let file: ScenarioFile = from_table(path, table).map_err(blame)?;
         if let Some(problem) = file.check(path).into_iter().next() {
-            return Err(problem);
+            return Err(blame(problem));
         }
-        let vehicle = crate::VehicleFile::load(&resolve(path, &file.vehicle), &vehicle_overrides)?;
+        let vehicle =
+            crate::VehicleFile::load_unblamed(&resolve(path, &file.vehicle), &vehicle_overrides)
+                .map_err(|e| e.blame_overrides(overrides, "vehicle."))?;
         Ok(LoadedScenario {
             path: path.to_owned(),
             file,
             vehicle,
         })
+    }
+
+    /// Every problem of a scenario table read from `path`: its type problems (every unknown
+    /// field, wrong type and bad variant), or, when it types, every field rule it breaks. The
+    /// typed file comes back when it types.
+    pub fn check_table(path: &Path, table: &toml::Table) -> (Option<Self>, Vec<SpecError>) {
+        match Self::deserialize(table.clone()) {
+            Ok(file) => {
+                let problems = file.check(path);
+                (Some(file), problems)
+            }
+            Err(_) => (None, crate::load::type_problems::<Self>(path, table)),
+        }
     }
 
     /// Every rule this file breaks that can be seen without compiling the model.
@@ -501,11 +559,41 @@ impl ScenarioFile {
                 self.step_secs
             ),
         );
+        let duration_ok = self.duration_secs.is_finite() && self.duration_secs > 0.0;
+        let step_ok = self.step_secs.is_finite() && self.step_secs > 0.0;
+        if duration_ok && step_ok {
+            c.require(
+                self.duration_secs >= self.step_secs,
+                "duration_secs",
+                format!(
+                    "= {} must be at least one step (step_secs = {})",
+                    self.duration_secs, self.step_secs
+                ),
+            );
+            let steps = (self.duration_secs / self.step_secs).round();
+            c.require(
+                steps <= MAX_STEPS,
+                "duration_secs",
+                format!(
+                    "= {} at step_secs = {} is {steps:e} steps, more than the limit of \
+                     {MAX_STEPS:e} steps a run may take (MAX_STEPS): shorten the run or take a \
+                     larger step",
+                    self.duration_secs, self.step_secs
+                ),
+            );
+        }
         self.check_road(&mut c);
         let init = &self.initial;
         c.within("initial.speed_kmh", init.speed_kmh, 0.0, 400.0);
-        c.finite("initial.x_m", init.x_m);
-        c.finite("initial.y_m", init.y_m);
+        // The start must lie within the run's position limit (finite when it is lifted).
+        let max_position_m = self.limits.effective_max_position_m();
+        for (field, v) in [("initial.x_m", init.x_m), ("initial.y_m", init.y_m)] {
+            c.require(
+                v.is_finite() && v.abs() <= max_position_m,
+                field,
+                format!("= {v} must be a finite number within ±{max_position_m} m (limits.max_position_m)"),
+            );
+        }
         c.finite("initial.yaw_deg", init.yaw_deg);
         c.within(
             "initial.vertical_velocity_mps",
@@ -515,6 +603,7 @@ impl ScenarioFile {
         );
         self.check_steering(&mut c);
         self.check_speed(&mut c);
+        self.limits.check(&mut c);
         if let Some(n) = self.output.every_steps {
             c.require(n >= 1, "output.every_steps", "must be at least 1");
         }
@@ -529,6 +618,45 @@ impl ScenarioFile {
                 obstacles,
             } => {
                 c.positive("road.friction", *friction);
+                c.require(
+                    obstacles.len() <= MAX_OBSTACLES,
+                    "road.obstacles",
+                    format!(
+                        "has {} obstacles, more than the limit of {MAX_OBSTACLES} (MAX_OBSTACLES)",
+                        obstacles.len()
+                    ),
+                );
+                let (first, last) =
+                    obstacles
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), o| {
+                            let (a, b) = match *o {
+                                ObstacleSpec::Bump {
+                                    start_x_m,
+                                    length_m,
+                                    ..
+                                }
+                                | ObstacleSpec::Pothole {
+                                    start_x_m,
+                                    length_m,
+                                    ..
+                                } => (start_x_m, start_x_m + length_m),
+                                ObstacleSpec::Step { x_m, .. } => (x_m, x_m),
+                            };
+                            (lo.min(a), hi.max(b))
+                        });
+                if first.is_finite() && last.is_finite() {
+                    c.require(
+                        last - first <= MAX_OBSTACLE_EXTENT_M,
+                        "road.obstacles",
+                        format!(
+                            "span {} m of road (from x = {first} m to {last} m), more than the \
+                             limit of {MAX_OBSTACLE_EXTENT_M} m the obstacle grid may cover \
+                             (MAX_OBSTACLE_EXTENT_M)",
+                            last - first
+                        ),
+                    );
+                }
                 for (i, o) in obstacles.iter().enumerate() {
                     let f = |name: &str| format!("road.obstacles[{i}].{name}");
                     match *o {
@@ -579,7 +707,14 @@ impl ScenarioFile {
                 );
                 c.positive("road.friction", *friction);
                 c.finite("road.start_x_m", *start_x_m);
-                c.positive("road.length_m", *length_m);
+                c.require(
+                    length_m.is_finite() && *length_m > 0.0 && *length_m <= MAX_ROAD_LENGTH_M,
+                    "road.length_m",
+                    format!(
+                        "= {length_m} must be > 0 and at most {MAX_ROAD_LENGTH_M} m \
+                         (MAX_ROAD_LENGTH_M)"
+                    ),
+                );
                 if let CorrelationSpec::Coefficient(rho) = correlation {
                     c.within("road.correlation", *rho, 0.0, 1.0);
                 }
@@ -605,8 +740,8 @@ impl ScenarioFile {
                 ramp_secs,
                 steering_wheel_deg,
             } => {
-                c.non_negative("driver.steering.start_s", *start_s);
-                c.non_negative("driver.steering.ramp_secs", *ramp_secs);
+                start_time(c, *start_s);
+                span(c, "driver.steering.ramp_secs", *ramp_secs, true);
                 c.finite("driver.steering.steering_wheel_deg", *steering_wheel_deg);
             }
             SteeringInputSpec::SineWithDwell {
@@ -615,10 +750,19 @@ impl ScenarioFile {
                 steering_wheel_deg,
                 dwell_secs,
             } => {
-                c.non_negative("driver.steering.start_s", *start_s);
-                c.positive("driver.steering.frequency_hz", *frequency_hz);
+                start_time(c, *start_s);
+                c.require(
+                    frequency_hz.is_finite()
+                        && *frequency_hz > 0.0
+                        && *frequency_hz <= MAX_STEERING_FREQUENCY_HZ,
+                    "driver.steering.frequency_hz",
+                    format!(
+                        "= {frequency_hz} must be > 0 and at most {MAX_STEERING_FREQUENCY_HZ} Hz \
+                         (MAX_STEERING_FREQUENCY_HZ)"
+                    ),
+                );
                 c.finite("driver.steering.steering_wheel_deg", *steering_wheel_deg);
-                c.non_negative("driver.steering.dwell_secs", *dwell_secs);
+                span(c, "driver.steering.dwell_secs", *dwell_secs, true);
             }
             SteeringInputSpec::Chicane {
                 start_s,
@@ -627,11 +771,21 @@ impl ScenarioFile {
                 ramp_secs,
                 phases,
             } => {
-                c.non_negative("driver.steering.start_s", *start_s);
+                start_time(c, *start_s);
                 c.finite("driver.steering.steering_wheel_deg", *steering_wheel_deg);
-                c.positive("driver.steering.hold_secs", *hold_secs);
-                c.non_negative("driver.steering.ramp_secs", *ramp_secs);
-                c.require(*phases >= 1, "driver.steering.phases", "must be at least 1");
+                span(c, "driver.steering.hold_secs", *hold_secs, false);
+                span(c, "driver.steering.ramp_secs", *ramp_secs, true);
+                // Two points per phase and two more (one per phase and two for zero ramps).
+                let max_phases = (MAX_TABLE_POINTS - 2) / 2;
+                c.require(
+                    *phases >= 1 && *phases as usize <= max_phases,
+                    "driver.steering.phases",
+                    format!(
+                        "= {phases} must be at least 1 and at most {max_phases}: the chicane's \
+                         table holds two points per phase, at most {MAX_TABLE_POINTS} \
+                         (MAX_TABLE_POINTS)"
+                    ),
+                );
             }
             SteeringInputSpec::Path {
                 path,
@@ -711,4 +865,30 @@ impl ScenarioFile {
             }
         }
     }
+}
+
+/// A maneuver's start time: finite, >= 0 and at most [`MAX_EVENT_TIME_S`] (later starts are
+/// never reached).
+fn start_time(c: &mut Checker<'_>, start_s: f64) {
+    c.require(
+        start_s.is_finite() && (0.0..=MAX_EVENT_TIME_S).contains(&start_s),
+        "driver.steering.start_s",
+        format!(
+            "= {start_s} must be within [0, {MAX_EVENT_TIME_S}] s: no run is longer \
+             (MAX_DURATION_SECS)"
+        ),
+    );
+}
+
+/// A maneuver's duration: finite, > 0 (or >= 0 when `zero_ok`) and at most the longest run.
+fn span(c: &mut Checker<'_>, field: &str, secs: f64, zero_ok: bool) {
+    let low_ok = if zero_ok { secs >= 0.0 } else { secs > 0.0 };
+    c.require(
+        secs.is_finite() && low_ok && secs <= MAX_DURATION_SECS,
+        field,
+        format!(
+            "= {secs} must be {} and at most {MAX_DURATION_SECS} s (MAX_DURATION_SECS)",
+            if zero_ok { ">= 0" } else { "> 0" }
+        ),
+    );
 }

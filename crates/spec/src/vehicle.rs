@@ -306,7 +306,17 @@ pub struct LoadedVehicle {
 
 impl VehicleFile {
     /// Reads, applies the `key=value` overrides, types and checks the vehicle file at `path`.
+    /// A problem with a value an override set is blamed on the override (`--set KEY=VALUE`).
     pub fn load(path: &Path, overrides: &[(String, String)]) -> Result<LoadedVehicle, SpecError> {
+        Self::load_unblamed(path, overrides).map_err(|e| e.blame_overrides(overrides, ""))
+    }
+
+    /// As [`Self::load`], with problems named as in the file whatever set them (the scenario
+    /// blames its `vehicle.` overrides itself).
+    pub(crate) fn load_unblamed(
+        path: &Path,
+        overrides: &[(String, String)],
+    ) -> Result<LoadedVehicle, SpecError> {
         let mut table = read_table(path)?;
         for (key, value) in overrides {
             crate::load::set_override(&mut table, key, value)?;
@@ -321,6 +331,18 @@ impl VehicleFile {
             file,
             urdf_path,
         })
+    }
+
+    /// Every problem of a vehicle table read from `path`: its type problems, or, when it types,
+    /// every field rule it breaks. The typed file comes back when it types.
+    pub fn check_table(path: &Path, table: &toml::Table) -> (Option<Self>, Vec<SpecError>) {
+        match Self::deserialize(table.clone()) {
+            Ok(file) => {
+                let problems = file.check(path);
+                (Some(file), problems)
+            }
+            Err(_) => (None, crate::load::type_problems::<Self>(path, table)),
+        }
     }
 
     /// Every rule this file breaks that can be seen without the URDF or the physics crates.
@@ -366,6 +388,17 @@ impl VehicleFile {
                 &format!("sensors.imu.gyro_bias_radps[{i}]"),
                 imu.gyro_bias_radps[i],
             );
+        }
+        let e = &self.ecu;
+        for (field, value) in [
+            ("ecu.mass_kg", e.mass_kg),
+            ("ecu.cog_height_m", e.cog_height_m),
+            ("ecu.wheelbase_m", e.wheelbase_m),
+            ("ecu.track_m", e.track_m),
+        ] {
+            if let Some(v) = value {
+                c.positive(field, v);
+            }
         }
         c.non_negative("sensors.stroke_noise_m", self.sensors.stroke_noise_m);
         c.non_negative(

@@ -93,3 +93,60 @@ fn pedal_tables_outside_zero_to_one_are_rejected() {
         "{message}"
     );
 }
+
+#[test]
+fn type_problems_are_all_listed_each_with_its_field() {
+    let path = repo().join("scenarios/bump.toml");
+    let mut table = read_table(&path).expect("reads");
+    airride_spec::set_override(&mut table, "seed", "\"one\"").unwrap();
+    airride_spec::set_override(&mut table, "initial.bogus", "1").unwrap();
+    // Inside a tagged section serde names only the section; the field is found.
+    let road = table["road"].as_table_mut().unwrap();
+    let obstacles = road["obstacles"].as_array_mut().unwrap();
+    obstacles[0].as_table_mut().unwrap()["height_m"] = toml::Value::String("tall".into());
+    let (file, problems) = ScenarioFile::check_table(&path, &table);
+    assert!(file.is_none());
+    let messages: Vec<String> = problems.iter().map(ToString::to_string).collect();
+    assert_eq!(messages.len(), 3, "{messages:#?}");
+    let all = messages.join("\n");
+    for fragment in [
+        "in `seed`",
+        "unknown field `bogus`",
+        "invalid type: string \"tall\", expected f64\nin `road.obstacles[0].height_m`",
+    ] {
+        assert!(all.contains(fragment), "lacks {fragment}:\n{all}");
+    }
+}
+
+#[test]
+fn override_keys_have_a_length_and_part_budget() {
+    let mut table = toml::Table::new();
+    let key = vec!["a"; airride_spec::MAX_OVERRIDE_KEY_PARTS + 1].join(".");
+    let e = airride_spec::set_override(&mut table, &key, "1").unwrap_err();
+    assert!(e.to_string().contains("MAX_OVERRIDE_KEY_PARTS"), "{e}");
+    let key = "k".repeat(airride_spec::MAX_OVERRIDE_KEY_BYTES + 1);
+    let e = airride_spec::set_override(&mut table, &key, "1").unwrap_err();
+    assert!(e.to_string().contains("MAX_OVERRIDE_KEY_BYTES"), "{e}");
+    let key = vec!["a"; airride_spec::MAX_OVERRIDE_KEY_PARTS].join(".");
+    airride_spec::set_override(&mut table, &key, "1").expect("at the limit");
+}
+
+#[test]
+fn a_bad_override_is_blamed_and_the_steps_are_budgeted() {
+    let path = repo().join("scenarios/step-steer.toml");
+    let e = ScenarioFile::load(
+        &path,
+        &[
+            ("step_secs".into(), "1e-5".into()),
+            ("duration_secs".into(), "3600".into()),
+        ],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.starts_with("--set duration_secs=3600 (applied to ")
+            && e.contains("`duration_secs` = 3600 at step_secs = 0.00001 is 3.6e8 steps")
+            && e.contains("MAX_STEPS"),
+        "{e}"
+    );
+}

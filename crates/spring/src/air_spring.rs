@@ -331,8 +331,8 @@ impl AirSpring {
 
     /// The kick force [N] an opening would give now at `stroke_m`: the force once the chambers
     /// have equalised (same stroke, same total air) minus the force now. Zero when the stroke is
-    /// back at the closing stroke (design note §7); negative when the corner is more compressed
-    /// than when it closed.
+    /// back at the closing stroke (`docs/model/air-spring.md`, section "Kick force at opening");
+    /// negative when the corner is more compressed than when it closed.
     pub fn kick_if_opened_n(&self, state: &AirSpringState, stroke_m: f64) -> f64 {
         self.force_on_soft_map(state.total_mass_kg, stroke_m) - self.force_n(state, stroke_m)
     }

@@ -5,8 +5,9 @@ use crate::error::{ParamError, non_negative};
 ///
 /// The bump (jounce) stop engages in compression and pushes body and wheel apart (F > 0); the
 /// rebound stop engages in extension and pulls them together (F < 0). Neither ever acts on the
-/// wrong side. The design note gives no stop data; the defaults are assumed values for a large
-/// sedan, engaging 15 mm before the ±80 mm travel limits and reaching ~18 kN there.
+/// wrong side. The paper gives no stop data; the defaults are assumed values for a large
+/// sedan, engaging 15 mm before the ±80 mm travel limits and reaching ~18 kN there
+/// (`docs/model/air-spring.md`, section "Damper and end stops").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EndStop {
     /// Stroke at which the stop touches [m]: positive for the bump stop, negative for rebound.

@@ -9,8 +9,8 @@
 //!
 //! Conventions: SI units; pressures absolute; stroke z positive in compression, z = 0 the
 //! design position; forces positive pushing body and wheel apart (on the body +F, on the wheel
-//! −F along the strut axis). The model and its reference numbers are those of the project's
-//! air-spring design note: a mass-based, common-reference polytropic model that gives the
+//! −F along the strut axis). The model and its reference numbers are documented in
+//! `docs/model/air-spring.md`: a mass-based, common-reference polytropic model that gives the
 //! paper's stiffness k = n p A²/V, a kick at opening, no jump at closing and the shifted hard
 //! map.
 //!

@@ -118,7 +118,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn constants_for_air_match_the_design_note() {
+    fn constants_for_air_match_the_documented_values() {
         let nozzle = Nozzle::new(1.4, 0.999);
         assert!((nozzle.critical_ratio() - 0.52828).abs() < 1e-5);
         assert!((nozzle.psi_critical() - 0.68473).abs() < 1e-5);

@@ -91,9 +91,10 @@ impl ValveParams {
 /// One corner's multichamber air spring: a main chamber whose volume follows the piston and
 /// one fixed auxiliary chamber behind a valve.
 ///
-/// Defaults are the seed paper's Table I (volumes, area, polytropic index) and the design
-/// note's proposals (valve port, end of travel). Stroke is positive in compression; the
-/// design position z = 0 is where the main chamber holds `main_volume_m3`.
+/// Defaults are the seed paper's Table I (volumes, area, polytropic index) and airride's
+/// assumptions (valve port, end of travel), listed in `docs/model/air-spring.md`, section
+/// "Parameters". Stroke is positive in compression; the design position z = 0 is where the
+/// main chamber holds `main_volume_m3`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AirSpringParams {
     /// Main-chamber volume at zero stroke V_m0 [m³]. Default 1.40 L (paper).

@@ -71,7 +71,8 @@ impl Strut {
         })
     }
 
-    /// The paper's strut (Table I) with the design note's valve and the default stops.
+    /// The paper's strut (Table I) with the assumed 8 mm valve and the default stops
+    /// (`docs/model/air-spring.md`, section "Parameters").
     pub fn paper_default(static_load_n: f64) -> Result<Self, ParamError> {
         Self::new(
             AirSpringParams::default(),

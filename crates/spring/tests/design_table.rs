@@ -1,7 +1,8 @@
-//! The unit-test table of the air-spring design note (§12), row by row.
+//! The air spring's design table, row by row: `docs/model/air-spring.md`, section "The design
+//! table" (row 11, mass conservation, is in `invariants.rs`).
 //!
 //! Parameters: the paper's Table I, W = 525 kg · 9.81 m/s² per corner, 8 mm port, Cd = 0.7.
-//! Where the table states a tolerance it is used; otherwise 1e-4 relative as the note says. The
+//! Where the table states a tolerance it is used; otherwise 1e-4 relative, as the table says. The
 //! expected values are also recomputed here from the closed-form maps (independent of the
 //! crate's mass-based implementation) and the two are checked against each other.
 
@@ -26,12 +27,13 @@ fn p0() -> f64 {
     CORNER_LOAD_N / AREA + P_ATM
 }
 
-/// Closed-form soft map (design note §6).
+/// Closed-form soft map (`docs/model/air-spring.md`, section "Elastic maps").
 fn soft_map_n(z: f64) -> f64 {
     AREA * (p0() * ((VM0 + VA) / (VM0 + VA - AREA * z)).powf(N) - P_ATM)
 }
 
-/// Closed-form hard map, valve closed at z_c after being open (design note §6).
+/// Closed-form hard map, valve closed at z_c after being open (`docs/model/air-spring.md`,
+/// section "Elastic maps").
 fn hard_map_n(z: f64, z_c: f64) -> f64 {
     let p_soft_at_close = p0() * ((VM0 + VA) / (VM0 + VA - AREA * z_c)).powf(N);
     AREA * (p_soft_at_close * ((VM0 - AREA * z_c) / (VM0 - AREA * z)).powf(N) - P_ATM)
@@ -175,7 +177,8 @@ fn row_06_soft_map() {
         0.1,
         "F_soft(-20)",
     );
-    // The whole tabulated map (design note §6), to 0.1 N.
+    // The whole tabulated map (`docs/model/air-spring.md`, section "The design table"), to
+    // 0.1 N.
     let table = [
         (-40.0, 2791.8, 3796.7),
         (-30.0, 3226.5, 4086.7),
@@ -305,7 +308,8 @@ fn rows_13_14_shifted_equilibrium_after_closing() {
             .stroke_at_force_m(&state, CORNER_LOAD_N)
             .expect("W is reachable");
         assert_abs(z_eq / MM, z_eq_mm, 0.01, "z_eq");
-        // The closed form of §8: V_eq = V_m(z_c)(V_m0+V_a)/(V_m0+V_a−A z_c).
+        // The closed form of `docs/model/air-spring.md`, section "Closing shift":
+        // V_eq = V_m(z_c)(V_m0+V_a)/(V_m0+V_a−A z_c).
         let v_eq = (VM0 - AREA * z_c) * (VM0 + VA) / (VM0 + VA - AREA * z_c);
         assert_rel(z_eq, (VM0 - v_eq) / AREA, 1e-9, "z_eq closed form");
         assert_abs(s.force_n(&state, z_eq), CORNER_LOAD_N, 1e-6, "F(z_eq) = W");
@@ -385,8 +389,8 @@ fn row_16_finite_orifice_equalisation_time() {
     assert_rel(initial, 167_645.0, 1e-4, "initial Δp");
     let t95 = first_time_below(&dp, 0.05, dt);
     let t99 = first_time_below(&dp, 0.01, dt);
-    // The note's reference (RK4, 1 µs) gives 28.0 / 32.2 ms and says implicit Euler at 1 ms
-    // gives 29 ms; the table allows ±2 ms. Measured at 1 ms: 29 / 34 ms (the first-order
+    // The reference (RK4, 1 µs; `docs/model/air-spring.md`, section "The design table") gives
+    // 28.0 / 32.2 ms; the table allows ±2 ms. Measured at 1 ms: 29 / 34 ms (the first-order
     // update lags the reference by about one step per 15 ms of transient).
     assert_abs(t95 * 1e3, 28.0, 2.0, "t95 [ms]");
     assert_abs(t99 * 1e3, 32.2, 2.0, "t99 [ms]");
@@ -395,7 +399,8 @@ fn row_16_finite_orifice_equalisation_time() {
 
 #[test]
 fn row_16_fine_step_follows_the_reference_history() {
-    // At 10 µs the implicit update converges to the note's RK4 reference history (§9): within
+    // At 10 µs the implicit update converges to the RK4 reference history of
+    // `docs/model/air-spring.md` (section "The design table"): within
     // 100 Pa (0.06 % of the initial Δp) at every tabulated instant; measured ≤ 20 Pa.
     let dt = 1e-5;
     let (_, dp, _) = orifice_transient(dt, 4000);
@@ -431,7 +436,7 @@ fn row_17_implicit_update_never_overshoots() {
 fn row_18_explicit_euler_without_laminar_band_chatters() {
     // Documents why the crate does not integrate the orifice explicitly: forward Euler at 1 ms
     // with a vanishing laminar band overshoots the equalised state every step and settles
-    // into a period-2 cycle at 500 Hz. The note reports |Δp| ≈ 140 Pa (measured: 139.5 Pa).
+    // into a period-2 cycle at 500 Hz. The table gives |Δp| ≈ 140 Pa (measured: 139.5 Pa).
     let mut params = AirSpringParams::default();
     params.valve.laminar_pressure_ratio = 1.0 - 1e-9;
     let s = AirSpring::new(params, CORNER_LOAD_N).expect("valid");
