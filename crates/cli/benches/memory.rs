@@ -6,8 +6,8 @@
 //!
 //! `cargo bench --profile release -p airride-cli --bench memory`
 //!
-//! `AIRRIDE_MEMORY_EVERY_STEPS` sets the recording's `output.every_steps` (default 10, 100 Hz
-//! at 1 ms steps; 1 records every step and writes about 5 GB for the 1000 s run);
+//! `AIRRIDE_MEMORY_EVERY_STEPS` sets the recording's `output.every_steps` (default 1: every
+//! 1 ms step recorded, about 5 GB of files for the 1000 s run, removed after it);
 //! `AIRRIDE_MEMORY_OUTPUTS` which outputs are written (default `csv,mcap,rrd`; empty: none).
 
 use std::path::{Path, PathBuf};
@@ -71,7 +71,7 @@ fn main() {
 fn run_case(secs: &str) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let scenario = root.join("scenarios/steady-state-circle.toml");
-    let every = std::env::var("AIRRIDE_MEMORY_EVERY_STEPS").unwrap_or_else(|_| "10".into());
+    let every = std::env::var("AIRRIDE_MEMORY_EVERY_STEPS").unwrap_or_else(|_| "1".into());
     let overrides = vec![
         ("duration_secs".to_owned(), secs.to_owned()),
         ("output.every_steps".to_owned(), every),

@@ -390,8 +390,7 @@ fn simulate(
     }
     let model = Arc::new(model);
     let outputs = run_outputs(c, out, recording);
-    let vehicle = outputs::vehicle_file(&c.scenario, &overrides);
-    let inputs = outputs::run_inputs(&model, vehicle.as_deref());
+    let inputs = outputs::run_inputs(&model);
     let outcome = runner::simulate_checked(&model, &outputs, &inputs, |_, _| {})?;
     Ok((model, outcome.summary, outcome.indexes))
 }

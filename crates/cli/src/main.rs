@@ -367,8 +367,7 @@ fn run(
     }
     outputs.csv = outputs.csv.or_else(|| model.csv_path.clone());
     // The outputs, checked before the run: none is a directory, an input or another output.
-    let vehicle = airride_cli::outputs::vehicle_file(&scenario, &overrides);
-    let inputs = airride_cli::outputs::run_inputs(&model, vehicle.as_deref());
+    let inputs = airride_cli::outputs::run_inputs(&model);
     if let Err(e) = outputs.validate(&inputs) {
         eprintln!("error: {e}");
         return ExitCode::from(2);

@@ -56,19 +56,19 @@ impl Output {
     }
 }
 
-/// The files `model`'s run reads: the scenario, its vehicle file (`vehicle`, when known), the
-/// URDF and every mesh it names (resolved as the recorders resolve them).
-pub fn run_inputs(model: &RunModel, vehicle: Option<&Path>) -> Vec<Input> {
-    let mut inputs = vec![Input {
-        role: "the scenario",
-        path: model.scenario_path.clone(),
-    }];
-    if let Some(v) = vehicle {
-        inputs.push(Input {
+/// The files `model`'s run reads: the scenario, its vehicle file, the URDF and every mesh it
+/// names (resolved as the recorders resolve them).
+pub fn run_inputs(model: &RunModel) -> Vec<Input> {
+    let mut inputs = vec![
+        Input {
+            role: "the scenario",
+            path: model.scenario_path.clone(),
+        },
+        Input {
             role: "the vehicle file",
-            path: v.to_owned(),
-        });
-    }
+            path: model.vehicle_path.clone(),
+        },
+    ];
     let urdf = &model.vehicle.articulation.path;
     inputs.push(Input {
         role: "the URDF",
@@ -90,13 +90,6 @@ pub fn run_inputs(model: &RunModel, vehicle: Option<&Path>) -> Vec<Input> {
         }
     }
     inputs
-}
-
-/// The vehicle file of `scenario` with `overrides` (what the run loads), if it loads.
-pub fn vehicle_file(scenario: &Path, overrides: &[(String, String)]) -> Option<PathBuf> {
-    airride_spec::ScenarioFile::load(scenario, overrides)
-        .ok()
-        .map(|loaded| loaded.vehicle.path)
 }
 
 /// The canonical path of an existing input (inputs that do not exist cannot be overwritten).

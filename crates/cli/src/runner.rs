@@ -241,16 +241,14 @@ impl Recorders {
 /// length: each step's record goes to the recorders and the index accumulators and is then
 /// dropped. `progress(step, time_s)` is called every 200 steps.
 ///
-/// The outputs are checked first against the run's inputs as the model knows them (the
-/// scenario, the vehicle file it names without overrides, the URDF, the meshes); see
-/// [`simulate_checked`] to give the inputs exactly.
+/// The outputs are checked first against the run's inputs (the scenario, its vehicle file,
+/// the URDF, the meshes); [`simulate_checked`] takes the inputs from the caller.
 pub fn simulate(
     model: &Arc<RunModel>,
     outputs: &Outputs,
     progress: impl FnMut(u64, f64),
 ) -> Result<Outcome, RunError> {
-    let vehicle = crate::outputs::vehicle_file(&model.scenario_path, &[]);
-    let inputs = crate::outputs::run_inputs(model, vehicle.as_deref());
+    let inputs = crate::outputs::run_inputs(model);
     simulate_checked(model, outputs, &inputs, progress)
 }
 
