@@ -21,14 +21,18 @@
       <mass value="2100"/>
       <inertia ixx="750" ixy="0" ixz="0" iyy="3900" iyz="0" izz="4200"/>
     </inertial>
+    <!-- Visual only (the inertial above is the real car's): the body is drawn 1.20 m wide,
+         narrower than the 1.6 m track, so that the wheels and the struts between them and the
+         body stay in view, from behind and from the side; the gates are sized for the real
+         1.85 m body (scenarios/double-lane-change.toml). -->
     <visual>
       <origin xyz="0 0 -0.03" rpy="0 0 0"/>
-      <geometry><box size="4.90 1.85 0.62"/></geometry>
+      <geometry><box size="4.90 1.20 0.62"/></geometry>
       <material name="body"/>
     </visual>
     <visual>
       <origin xyz="-0.25 0 0.52" rpy="0 0 0"/>
-      <geometry><box size="2.60 1.60 0.50"/></geometry>
+      <geometry><box size="2.60 1.05 0.50"/></geometry>
       <material name="glass"/>
     </visual>
   </link>
@@ -39,7 +43,7 @@
       <inertia ixx="0.3" ixy="0" ixz="0" iyy="0.3" iyz="0" izz="0.3"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.12 0" rpy="0 0 0"/>
+      <origin xyz="0 -0.10 0" rpy="0 0 0"/>
       <geometry><box size="0.12 0.08 0.25"/></geometry>
       <material name="metal"/>
     </visual>
@@ -95,7 +99,7 @@
       <inertia ixx="0.3" ixy="0" ixz="0" iyy="0.3" iyz="0" izz="0.3"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.12 0" rpy="0 0 0"/>
+      <origin xyz="0 0.10 0" rpy="0 0 0"/>
       <geometry><box size="0.12 0.08 0.25"/></geometry>
       <material name="metal"/>
     </visual>
@@ -151,7 +155,7 @@
       <inertia ixx="0.3" ixy="0" ixz="0" iyy="0.3" iyz="0" izz="0.3"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.12 0" rpy="0 0 0"/>
+      <origin xyz="0 -0.10 0" rpy="0 0 0"/>
       <geometry><box size="0.12 0.08 0.25"/></geometry>
       <material name="metal"/>
     </visual>
@@ -193,7 +197,7 @@
       <inertia ixx="0.3" ixy="0" ixz="0" iyy="0.3" iyz="0" izz="0.3"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.12 0" rpy="0 0 0"/>
+      <origin xyz="0 0.10 0" rpy="0 0 0"/>
       <geometry><box size="0.12 0.08 0.25"/></geometry>
       <material name="metal"/>
     </visual>

@@ -32,6 +32,7 @@ def main(path: str) -> None:
         children = set()
         scene_ids = []
         arrows_per_update = set()
+        struts, attitude, kicks = {}, [], []
         for schema, channel, message, proto in reader.iter_decoded_messages(log_time_order=True):
             decoded[channel.topic] += 1
             if channel.topic == "/signals":
@@ -45,6 +46,17 @@ def main(path: str) -> None:
                 scene_ids.extend(e.id for e in proto.entities)
             elif channel.topic == "/tire_forces":
                 arrows_per_update.add(sum(len(e.arrows) for e in proto.entities))
+            elif channel.topic == "/struts":
+                for e in proto.entities:
+                    if e.id.startswith("struts/"):
+                        line = e.lines[0]
+                        struts.setdefault(e.id, []).append(
+                            [message.log_time, len(line.points), line.color.g > line.color.r, e.texts[0].text]
+                        )
+                    elif e.id == "attitude":
+                        attitude.append([message.log_time, e.texts[0].text])
+                    elif e.id.startswith("kicks/"):
+                        kicks.append([message.log_time, e.id, e.frame_id, e.texts[0].text])
     json.dump(
         {
             "profile": profile,
@@ -57,6 +69,9 @@ def main(path: str) -> None:
             "tf_children": sorted(children),
             "scene_ids": scene_ids,
             "arrows_per_update": sorted(arrows_per_update),
+            "struts": struts,
+            "attitude": attitude,
+            "kicks": kicks,
         },
         sys.stdout,
     )

@@ -28,6 +28,40 @@ const LINKS: [&str; 11] = [
     "wheel_rr",
 ];
 
+/// The corners, in the CSV's order.
+const CORNERS: [&str; 4] = ["fl", "fr", "rl", "rr"];
+
+/// The frames of `/tf`: the links, then the follow frame.
+fn tf_frames() -> usize {
+    LINKS.len() + 1
+}
+
+/// The rows of a CSV column where its value differs from the row before (the first row
+/// included).
+fn changes(column: &[f64]) -> Vec<usize> {
+    (0..column.len())
+        .filter(|&i| i == 0 || column[i] != column[i - 1])
+        .collect()
+}
+
+/// A CSV time as a recording's time [ns].
+fn ns(time_s: f64) -> i64 {
+    (time_s * 1e9).round() as i64
+}
+
+/// The roll written in a label such as `roll +3.92°  pitch -0.41°`.
+fn roll_in_label(label: &str) -> &str {
+    label
+        .strip_prefix("roll ")
+        .and_then(|rest| rest.split('°').next())
+        .unwrap_or_else(|| panic!("no roll in {label:?}"))
+}
+
+/// The controller's mode names by `controller_state` code.
+fn mode_name(code: f64) -> &'static str {
+    ["SOFT", "HARD", "WAIT_OPEN", "INV_OPEN"][code as usize]
+}
+
 /// The CSV as columns by name.
 fn read_csv(path: &Path) -> BTreeMap<String, Vec<f64>> {
     let text = std::fs::read_to_string(path).expect("csv");
@@ -245,7 +279,13 @@ fn rrd_opens_in_rerun_with_the_car_the_scene_and_every_csv_sample() {
         got["blueprints"], 1,
         "the default blueprint travels with the file"
     );
-    for view in ["Car", "Roll [deg]", "Pitch [deg]"] {
+    for view in [
+        "Chase",
+        "Rear (roll)",
+        "Side (pitch)",
+        "Roll [deg]",
+        "Pitch [deg]",
+    ] {
         assert!(
             got["views"].as_array().unwrap().iter().any(|v| v == view),
             "{view} in {}",
@@ -265,7 +305,13 @@ fn rrd_opens_in_rerun_with_the_car_the_scene_and_every_csv_sample() {
         assert_eq!(count(&got, &format!("/world/car/{link}")), rows, "{link}");
     }
     assert_eq!(count(&got, "/world/tire_forces"), rows);
-    // The static scene: road, path, gates and the URDF visuals.
+    // The struts and the attitude label posed with the car.
+    for corner in CORNERS {
+        assert_eq!(count(&got, &format!("/world/struts/{corner}")), rows);
+    }
+    assert_eq!(count(&got, "/world/follow/attitude"), rows);
+    // The static scene: road, path, gates, the URDF visuals, the reference lines and the
+    // cameras of the rear and side views.
     let statics: BTreeSet<&str> = got["static_entities"]
         .as_array()
         .unwrap()
@@ -282,12 +328,150 @@ fn rrd_opens_in_rerun_with_the_car_the_scene_and_every_csv_sample() {
         "/world/car/chassis/visual_1",
         "/world/car/wheel_fl/visual_0",
         "/world/car/carrier_rr/visual_0",
+        "/world/follow/reference/rear",
+        "/world/follow/reference/side",
+        "/world/follow/cameras/rear",
+        "/world/follow/cameras/side",
     ] {
         assert!(statics.contains(entity), "{entity} in {statics:?}");
     }
     // The timeline is simulated time: the first sample at the end of the first step.
     assert_eq!(got["sim_time_ns"][0], 1_000_000);
     assert_rrd_series_equal_csv(&got, &csv);
+}
+
+#[test]
+fn rrd_struts_change_colour_where_the_valves_change_and_the_label_reads_the_roll() {
+    let dir = fresh_dir("recording", "rrd-struts");
+    let (csv_path, rrd) = (dir.join("chicane.csv"), dir.join("chicane.rrd"));
+    // Through the first counter-steer: the valves close at 1.24 s, open at 4.47 s and close
+    // again at 4.57 s.
+    run_ok(&[
+        "run",
+        "scenarios/paper-chicane.toml",
+        "--set",
+        "duration_secs=4.7",
+        "--csv",
+        s(&csv_path),
+        "--rrd",
+        s(&rrd),
+    ]);
+    let Some(venv) = python_env() else { return };
+    let got = python_json(&venv, "read_rrd.py", &rrd);
+    let csv = read_csv(&csv_path);
+    let rows = csv["time_s"].len();
+    let time = |i: usize| ns(csv["time_s"][i]);
+    let u32_color = |[r, g, b, a]: [u32; 4]| (r << 24) | (g << 16) | (b << 8) | a;
+    let (green, red) = (u32_color([20, 150, 60, 255]), u32_color([200, 30, 30, 255]));
+    for corner in CORNERS {
+        let strut = &got["struts"][corner];
+        // Posed at every sample.
+        assert_eq!(strut["strips"], rows, "{corner}");
+        // The colour as logged (on the samples where the valve or the mode changed), and
+        // where it changes: exactly the rows where the CSV's valve changes.
+        let open = &csv[&format!("valve_open_{corner}")];
+        let colors: Vec<(i64, u32)> = strut["colors"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|row| (row[0].as_i64().unwrap(), row[1][0].as_u64().unwrap() as u32))
+            .collect();
+        let colour_changes: Vec<i64> = colors
+            .iter()
+            .enumerate()
+            .filter(|&(k, (_, c))| k == 0 || colors[k - 1].1 != *c)
+            .map(|(_, (t, _))| *t)
+            .collect();
+        let valve_changes: Vec<i64> = changes(open).into_iter().map(time).collect();
+        assert_eq!(colour_changes, valve_changes, "{corner}");
+        assert!(valve_changes.len() >= 4, "{corner}: {valve_changes:?}");
+        for (t, c) in &colors {
+            let i = csv["time_s"].iter().position(|&x| ns(x) == *t).unwrap();
+            assert_eq!(
+                *c,
+                if open[i] == 1.0 { green } else { red },
+                "{corner} at {t}"
+            );
+        }
+        // The label names the corner and the controller's mode, as the CSV's state says.
+        let mode = &csv[&format!("controller_state_{corner}")];
+        for row in strut["labels"].as_array().unwrap() {
+            let t = row[0].as_i64().unwrap();
+            let i = csv["time_s"].iter().position(|&x| ns(x) == t).unwrap();
+            assert_eq!(
+                row[1][0],
+                format!("{} {}", corner.to_uppercase(), mode_name(mode[i]))
+            );
+        }
+        // A kick marker on the row where the valve opens, with the CSV's kick in newtons.
+        let kicks = got["kicks"][corner].as_array().unwrap();
+        let opened: Vec<usize> = (1..rows)
+            .filter(|&i| open[i] == 1.0 && open[i - 1] == 0.0)
+            .collect();
+        assert_eq!(opened.len(), 1, "{corner}");
+        let shown: Vec<&serde_json::Value> = kicks
+            .iter()
+            .filter(|row| row[1].as_array().is_some_and(|l| !l.is_empty()))
+            .collect();
+        assert_eq!(shown.len(), 1, "{corner}: {kicks:?}");
+        let i = opened[0];
+        assert_eq!(shown[0][0].as_i64().unwrap(), time(i));
+        let kick = csv[&format!("kick_force_n_{corner}")][i];
+        assert_eq!(
+            shown[0][1][0],
+            format!("{} opens: kick {kick:+.0} N", corner.to_uppercase())
+        );
+    }
+    // The attitude label at every sample, its roll the CSV's in degrees, two decimals.
+    let attitude = got["attitude"].as_array().unwrap();
+    assert_eq!(attitude.len(), rows);
+    for (i, row) in attitude.iter().enumerate() {
+        assert_eq!(row[0].as_i64().unwrap(), time(i));
+        let label = row[1][0].as_str().unwrap();
+        assert_eq!(
+            roll_in_label(label),
+            format!("{:+.2}", csv["roll_rad"][i].to_degrees()),
+            "{label}"
+        );
+    }
+}
+
+#[test]
+fn the_default_blueprint_has_the_chase_rear_and_side_views() {
+    let dir = fresh_dir("recording", "rrd-blueprint");
+    let rrd = dir.join("bump.rrd");
+    run_ok(&[
+        "run",
+        "scenarios/bump.toml",
+        "--set",
+        "duration_secs=0.2",
+        "--rrd",
+        s(&rrd),
+    ]);
+    let Some(venv) = python_env() else { return };
+    let got = python_json(&venv, "read_rrd.py", &rrd);
+    let views: BTreeSet<&str> = got["views"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    let spatial: BTreeSet<&str> = got["spatial_views"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    for view in ["Chase", "Rear (roll)", "Side (pitch)"] {
+        assert!(views.contains(view), "{view} in {views:?}");
+        assert!(spatial.contains(view), "{view} is a 3D view: {spatial:?}");
+        assert_eq!(got["origins"][view], "/world/follow", "{view}");
+    }
+    // The rear and side views look through their cameras, from the follow frame.
+    assert_eq!(
+        got["tracked"],
+        serde_json::json!(["/world/follow/cameras/rear", "/world/follow/cameras/side"])
+    );
 }
 
 #[test]
@@ -310,7 +494,7 @@ fn the_pose_rate_thins_the_3d_car_but_not_the_signals() {
     // 1 kHz samples posed at 50 Hz: every 20th sample, the first included.
     let summary = mcap_summary(&mcap);
     assert_eq!(summary["/signals"], 1000);
-    assert_eq!(summary["/tf"], 50 * LINKS.len() as u64);
+    assert_eq!(summary["/tf"], 50 * tf_frames() as u64);
     assert_eq!(summary["/tire_forces"], 50);
     let Some(venv) = python_env() else { return };
     let got = python_json(&venv, "read_rrd.py", &rrd);
@@ -510,11 +694,12 @@ fn decode_fields(mut buf: &[u8]) -> (BTreeMap<u64, f64>, BTreeMap<u64, Vec<u8>>)
 fn mcap_reads_back_with_the_mcap_crate_and_matches_the_csv() {
     let dir = fresh_dir("recording", "mcap");
     let (csv_path, path) = (dir.join("chicane.csv"), dir.join("chicane.mcap"));
+    // Through the first counter-steer: the valves close at 1.24 s and open at 4.47 s.
     run_ok(&[
         "run",
         "scenarios/paper-chicane.toml",
         "--set",
-        "duration_secs=2",
+        "duration_secs=4.6",
         "--csv",
         s(&csv_path),
         "--mcap",
@@ -541,7 +726,7 @@ fn mcap_reads_back_with_the_mcap_crate_and_matches_the_csv() {
     );
     let counts = mcap_summary(&path);
     assert_eq!(counts["/signals"], rows as u64);
-    assert_eq!(counts["/tf"], (rows * LINKS.len()) as u64);
+    assert_eq!(counts["/tf"], (rows * tf_frames()) as u64);
     assert_eq!(counts["/tire_forces"], rows as u64);
     assert!(counts["/scene"] >= 1);
 
@@ -550,6 +735,10 @@ fn mcap_reads_back_with_the_mcap_crate_and_matches_the_csv() {
     let mut stroke_rr = Vec::new();
     let mut children = BTreeSet::new();
     let mut scene_ids = Vec::new();
+    // Per corner: (log time, line points, green, text) of each posed sample's strut.
+    let mut struts: BTreeMap<String, Vec<(u64, usize, bool, String)>> = BTreeMap::new();
+    let mut attitude = Vec::new();
+    let mut kicks = Vec::new();
     let mut last_time = 0;
     for message in mcap::MessageStream::new(&bytes).unwrap() {
         let message = message.expect("a valid message");
@@ -585,13 +774,92 @@ fn mcap_reads_back_with_the_mcap_crate_and_matches_the_csv() {
                 let u = foxglove::schemas::SceneUpdate::decode(&message.data[..]).unwrap();
                 assert_eq!(u.entities[0].arrows.len(), 4, "four tires on the ground");
             }
+            "/struts" => {
+                let u = foxglove::schemas::SceneUpdate::decode(&message.data[..]).unwrap();
+                for e in u.entities {
+                    if let Some(corner) = e.id.strip_prefix("struts/") {
+                        let line = &e.lines[0];
+                        let c = line.color.as_ref().unwrap();
+                        struts.entry(corner.to_owned()).or_default().push((
+                            message.log_time,
+                            line.points.len(),
+                            c.g > c.r,
+                            e.texts[0].text.clone(),
+                        ));
+                    } else if e.id == "attitude" {
+                        assert_eq!(e.frame_id, "follow");
+                        attitude.push(e.texts[0].text.clone());
+                    } else if let Some(corner) = e.id.strip_prefix("kicks/") {
+                        assert_eq!(e.frame_id, "chassis");
+                        assert!(e.frame_locked && e.lifetime.is_some());
+                        kicks.push((message.log_time, corner.to_owned(), e.texts[0].text.clone()));
+                    } else {
+                        panic!("unexpected /struts entity {}", e.id);
+                    }
+                }
+            }
             other => panic!("unexpected topic {other}"),
         }
     }
     assert_eq!(roll, csv["roll_rad"]);
     assert_eq!(stroke_rr, csv["stroke_m_rr"]);
-    assert_eq!(children, LINKS.iter().map(|l| (*l).to_owned()).collect());
+    let mut frames: BTreeSet<String> = LINKS.iter().map(|l| (*l).to_owned()).collect();
+    frames.insert("follow".to_owned());
+    assert_eq!(children, frames);
     assert!(scene_ids.contains(&"car/chassis".to_owned()));
+    assert!(scene_ids.contains(&"follow/reference".to_owned()));
+    // The struts of four corners at every posed sample, green where the CSV's valve is open,
+    // labelled with the controller's mode.
+    assert_eq!(
+        struts.keys().map(String::as_str).collect::<Vec<_>>(),
+        CORNERS
+    );
+    for corner in CORNERS {
+        let got = &struts[corner];
+        assert_eq!(got.len(), rows, "{corner}");
+        let open = &csv[&format!("valve_open_{corner}")];
+        let mode = &csv[&format!("controller_state_{corner}")];
+        for (i, (t, points, green, text)) in got.iter().enumerate() {
+            assert_eq!(*t as i64, ns(csv["time_s"][i]));
+            assert_eq!(*points, 2, "a strut is a line from mount to mount");
+            assert_eq!(*green, open[i] == 1.0, "{corner} at row {i}");
+            assert_eq!(
+                *text,
+                format!("{} {}", corner.to_uppercase(), mode_name(mode[i]))
+            );
+        }
+    }
+    // The attitude text reads the CSV's roll in degrees, two decimals.
+    assert_eq!(attitude.len(), rows);
+    for (text, roll) in attitude.iter().zip(&csv["roll_rad"]) {
+        assert_eq!(roll_in_label(text), format!("{:+.2}", roll.to_degrees()));
+    }
+    // A kick marker at each corner on the row where its valve opens, with the CSV's kick.
+    let mut expected_kicks = Vec::new();
+    for (i, _) in csv["time_s"].iter().enumerate().skip(1) {
+        for corner in CORNERS {
+            let open = &csv[&format!("valve_open_{corner}")];
+            if open[i] == 1.0 && open[i - 1] == 0.0 {
+                let kick = csv[&format!("kick_force_n_{corner}")][i];
+                expected_kicks.push((
+                    ns(csv["time_s"][i]) as u64,
+                    corner.to_owned(),
+                    format!("{} opens: kick {kick:+.0} N", corner.to_uppercase()),
+                ));
+            }
+        }
+    }
+    assert_eq!(
+        expected_kicks.len(),
+        4,
+        "the four valves open at the counter-steer"
+    );
+    assert_eq!(kicks, expected_kicks);
+    assert_eq!(
+        counts["/struts"],
+        (rows + 1) as u64,
+        "one update more, the kicks'"
+    );
     assert!(scene_ids.contains(&"road/ground/0_0".to_owned()));
     // The ground follows the car: blocks under every sampled position.
     let block = |v: f64| (v / 40.0).floor() as i64;
@@ -620,7 +888,7 @@ fn mcap_passes_the_python_mcap_reader_and_rerun() {
     let rows = csv["time_s"].len() as u64;
     let got = python_json(&venv, "read_mcap.py", &path);
     let expected_channels = serde_json::json!({
-        "/tf": {"schema": "foxglove.FrameTransform", "encoding": "protobuf", "count": rows * 11},
+        "/tf": {"schema": "foxglove.FrameTransform", "encoding": "protobuf", "count": rows * 12},
         "/tire_forces": {"schema": "foxglove.SceneUpdate", "encoding": "protobuf", "count": rows},
         "/signals": {"schema": "airride.Signals", "encoding": "protobuf", "count": rows},
     });
@@ -628,8 +896,33 @@ fn mcap_passes_the_python_mcap_reader_and_rerun() {
     let scene = got["channels"]["/scene"].clone();
     assert_eq!(scene["schema"], "foxglove.SceneUpdate");
     assert!(scene["count"].as_u64().unwrap() >= 1);
+    // The struts: every posed sample, and the samples on which a valve opens.
+    let struts = got["channels"]["/struts"].clone();
+    assert_eq!(struts["schema"], "foxglove.SceneUpdate");
+    assert!(struts["count"].as_u64().unwrap() >= rows);
+    assert_eq!(got["decoded"]["/struts"], struts["count"]);
+    for corner in CORNERS {
+        let rows_of = got["struts"][format!("struts/{corner}")]
+            .as_array()
+            .unwrap();
+        assert_eq!(rows_of.len() as u64, rows, "{corner}");
+        let open = &csv[&format!("valve_open_{corner}")];
+        for (row, open) in rows_of.iter().zip(open) {
+            assert_eq!(row[1], 2);
+            assert_eq!(row[2].as_bool().unwrap(), *open == 1.0);
+        }
+    }
+    let attitude = got["attitude"].as_array().unwrap();
+    assert_eq!(attitude.len() as u64, rows);
+    for (row, roll) in attitude.iter().zip(&csv["roll_rad"]) {
+        assert_eq!(
+            roll_in_label(row[1].as_str().unwrap()),
+            format!("{:+.2}", roll.to_degrees())
+        );
+    }
     let mut channels = got["channels"].clone();
     channels.as_object_mut().unwrap().remove("/scene");
+    channels.as_object_mut().unwrap().remove("/struts");
     assert_eq!(channels, expected_channels);
     assert_eq!(got["decoded"]["/scene"], scene["count"]);
     // Every message decoded through the schemas in the file, as many as the summary says.
@@ -638,7 +931,7 @@ fn mcap_passes_the_python_mcap_reader_and_rerun() {
     }
     assert_eq!(f64s(&got["roll_rad"]), csv["roll_rad"]);
     assert_eq!(f64s(&got["stroke_m_fl"]), csv["stroke_m_fl"]);
-    assert_eq!(got["tf_children"].as_array().unwrap().len(), LINKS.len());
+    assert_eq!(got["tf_children"].as_array().unwrap().len(), tf_frames());
     assert_eq!(got["arrows_per_update"], serde_json::json!([4]));
     for id in [
         "car/chassis",
@@ -646,6 +939,7 @@ fn mcap_passes_the_python_mcap_reader_and_rerun() {
         "road/ground/0_0",
         "path",
         "gates",
+        "follow/reference",
     ] {
         assert!(
             got["scene_ids"].as_array().unwrap().iter().any(|v| v == id),

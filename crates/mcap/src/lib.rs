@@ -3,10 +3,19 @@
 //!
 //! Channels (log time = simulated time since the start of the run, in nanoseconds):
 //! - `/tf` (`foxglove.FrameTransform`): world from link, one message per URDF link per posed
-//!   sample (parent frame `world`, child frame the link's name);
+//!   sample (parent frame `world`, child frame the link's name), then world from `follow`: the
+//!   car's position on the ground and its heading without roll and pitch (a display frame in
+//!   which the body's roll and pitch show);
 //! - `/scene` (`foxglove.SceneUpdate`): at the start, each link's visual geometry locked to its
 //!   frame, the road's profile patch, the path, the gates and the ground near them; later, the
 //!   ground blocks (`road/ground/<i>_<j>`, 40 m squares) the car comes near for the first time;
+//!   `follow/reference`, locked to `follow`: level and plumb lines behind and beside the body;
+//! - `/struts` (`foxglove.SceneUpdate`): per posed sample, each strut `struts/<corner>` as a
+//!   line from its chassis mount to its carrier mount, green with its valve open and red with
+//!   it closed, with a text of the corner and the controller's mode, and `attitude`: the body's
+//!   roll and pitch in degrees as a text above the roof (in `follow`); on each sample on which a
+//!   valve opens, `kicks/<corner>`: a marker over the chassis mount with the kick in newtons,
+//!   locked to the chassis frame for `KICK_MARKER_SECS`;
 //! - `/tire_forces` (`foxglove.SceneUpdate`): the four tires' road-plane forces as arrows at
 //!   the contact points, per posed sample (`FORCE_ARROW_M_PER_N` of the record crate's scene,
 //!   metres per newton);
@@ -21,8 +30,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use airride_record::scene::{
-    CORNER_COLORS, FORCE_ARROW_M_PER_N, GroundTiler, LinkVisual, Scene, SurfaceMesh,
-    force_arrow_origin, ground_force_in_world,
+    CORNER_COLORS, FORCE_ARROW_M_PER_N, GroundTiler, KICK_COLOR, KICK_MARKER_LIFT_M,
+    KICK_MARKER_SECS, LinkVisual, REFERENCE_COLOR, STRUT_RADIUS_M, Scene, StrutMount, SurfaceMesh,
+    attitude_label, force_arrow_origin, ground_force_in_world, kick_label, strut_label,
+    valve_color,
 };
 use airride_record::signals::{Sample, Sampler};
 use airride_record::{AtomicFile, RecordError, Staged};
@@ -32,8 +43,8 @@ use airride_sim::{Corner, RunModel, StepRecord};
 use foxglove::Encode;
 use foxglove::schemas::{
     ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, FrameTransform, LinePrimitive, Point3,
-    Pose, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, TriangleListPrimitive,
-    Vector3, line_primitive,
+    Pose, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, TextPrimitive, Timestamp,
+    TriangleListPrimitive, Vector3, line_primitive,
 };
 
 pub use signals::{SIGNALS_SCHEMA_NAME, signals_file_descriptor_set};
@@ -48,6 +59,10 @@ pub const SCENE_TOPIC: &str = "/scene";
 pub const TIRE_FORCES_TOPIC: &str = "/tire_forces";
 /// See [`TF_TOPIC`].
 pub const SIGNALS_TOPIC: &str = "/signals";
+/// See [`TF_TOPIC`].
+pub const STRUTS_TOPIC: &str = "/struts";
+/// The frame of the car's position on the ground and its heading (no roll, no pitch).
+pub const FOLLOW_FRAME: &str = "follow";
 
 pub use airride_record::Options;
 
@@ -57,6 +72,7 @@ struct Channels {
     scene: u16,
     tire_forces: u16,
     signals: u16,
+    struts: u16,
 }
 
 /// An MCAP recording of one run. Call [`McapRecorder::record`] after every simulation step and
@@ -69,6 +85,15 @@ pub struct McapRecorder {
     sampler: Sampler,
     /// One transform per link, its frame names filled in once.
     transforms: Vec<FrameTransform>,
+    /// World from the follow frame.
+    follow: FrameTransform,
+    struts: Vec<StrutMount>,
+    /// The chassis link's frame name (the kick markers' frame).
+    chassis_frame: String,
+    /// Where the attitude text sits in the follow frame [m].
+    attitude_at_m: [f64; 3],
+    /// Per corner: the valve on the last recorded sample.
+    valve_open: [Option<bool>; 4],
     ground: GroundTiler,
     buffer: Vec<u8>,
 }
@@ -189,6 +214,7 @@ impl McapRecorder {
                     signals_file_descriptor_set(),
                 ),
             )?,
+            struts: channel(&mut writer, STRUTS_TOPIC, schema(SceneUpdate::get_schema()))?,
         };
         let scene = Scene::new(model);
         let mut ground = GroundTiler::new(&model.road);
@@ -208,6 +234,18 @@ impl McapRecorder {
                     ..FrameTransform::default()
                 })
                 .collect(),
+            follow: FrameTransform {
+                parent_frame_id: WORLD_FRAME.to_owned(),
+                child_frame_id: FOLLOW_FRAME.to_owned(),
+                ..FrameTransform::default()
+            },
+            struts: scene.struts.clone(),
+            chassis_frame: scene
+                .struts
+                .first()
+                .map_or_else(String::new, |m| scene.links[m.chassis_link].name.clone()),
+            attitude_at_m: scene.follow.label_position_m,
+            valve_open: [None; 4],
             ground,
             buffer: Vec::with_capacity(4096),
         };
@@ -261,6 +299,23 @@ impl McapRecorder {
         self.buffer.clear();
         signals::encode(record, &mut self.buffer);
         self.write_buffer(self.channels.signals, t)?;
+        let kicks: Vec<SceneEntity> = Corner::ALL
+            .into_iter()
+            .zip(&self.struts)
+            .filter_map(|(c, mount)| {
+                let corner = &record.corners[c];
+                let before = self.valve_open[c as usize].replace(corner.valve_open);
+                (corner.valve_open && before == Some(false))
+                    .then(|| kick_entity(c, mount, &self.chassis_frame, corner.kick_force_n, t))
+            })
+            .collect();
+        if !kicks.is_empty() {
+            let update = SceneUpdate {
+                deletions: Vec::new(),
+                entities: kicks,
+            };
+            self.write(self.channels.struts, t, &update)?;
+        }
         if !posed {
             return Ok(());
         }
@@ -296,6 +351,47 @@ impl McapRecorder {
             }
         }
         self.transforms = transforms;
+        let mut follow = std::mem::take(&mut self.follow);
+        let (half_s, half_c) = (0.5 * record.yaw_rad).sin_cos();
+        follow.timestamp = Some(timestamp(t));
+        follow.translation = Some(Vector3 {
+            x: record.position_m[0],
+            y: record.position_m[1],
+            z: 0.0,
+        });
+        follow.rotation = Some(Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: half_s,
+            w: half_c,
+        });
+        let written = self.write(self.channels.tf, t, &follow);
+        self.follow = follow;
+        written?;
+        let mut entities: Vec<SceneEntity> = Corner::ALL
+            .into_iter()
+            .zip(&self.struts)
+            .map(|(c, mount)| strut_entity(c, mount, record, kinematics, t))
+            .collect();
+        entities.push(SceneEntity {
+            timestamp: Some(timestamp(t)),
+            frame_id: FOLLOW_FRAME.to_owned(),
+            id: "attitude".to_owned(),
+            texts: vec![TextPrimitive {
+                pose: Some(pose(self.attitude_at_m, IDENTITY)),
+                billboard: true,
+                font_size: 18.0,
+                scale_invariant: true,
+                color: Some(color([255, 255, 255, 255])),
+                text: attitude_label(record),
+            }],
+            ..SceneEntity::default()
+        });
+        let update = SceneUpdate {
+            deletions: Vec::new(),
+            entities,
+        };
+        self.write(self.channels.struts, t, &update)?;
         let arrows = Corner::ALL
             .iter()
             .map(|&c| {
@@ -419,9 +515,95 @@ fn scene_update(scene: &Scene) -> SceneUpdate {
             ..SceneEntity::default()
         });
     }
+    entities.push(SceneEntity {
+        timestamp: Some(timestamp(0)),
+        frame_id: FOLLOW_FRAME.to_owned(),
+        id: "follow/reference".to_owned(),
+        frame_locked: true,
+        lines: scene
+            .follow
+            .rear_reference_lines
+            .iter()
+            .chain(&scene.follow.side_reference_lines)
+            .map(|l| line(l, REFERENCE_COLOR, 0.024))
+            .collect(),
+        ..SceneEntity::default()
+    });
     SceneUpdate {
         deletions: Vec::new(),
         entities,
+    }
+}
+
+/// A strut at one posed sample: a line from its chassis mount to its carrier mount in the
+/// valve's colour, and a text of the corner and the controller's mode at its middle.
+fn strut_entity(
+    c: Corner,
+    mount: &StrutMount,
+    record: &StepRecord,
+    kinematics: &Kinematics,
+    t: u64,
+) -> SceneEntity {
+    let corner = &record.corners[c];
+    let [top, bottom] = mount.world(kinematics);
+    let rgba = valve_color(corner.valve_open);
+    let middle = [0, 1, 2].map(|i| 0.5 * (top[i] + bottom[i]));
+    SceneEntity {
+        timestamp: Some(timestamp(t)),
+        frame_id: WORLD_FRAME.to_owned(),
+        id: format!("struts/{}", c.key()),
+        lines: vec![line(&[top, bottom], rgba, 2.0 * STRUT_RADIUS_M)],
+        texts: vec![TextPrimitive {
+            pose: Some(pose(middle, IDENTITY)),
+            billboard: true,
+            font_size: 14.0,
+            scale_invariant: true,
+            color: Some(color(rgba)),
+            text: strut_label(c, corner),
+        }],
+        ..SceneEntity::default()
+    }
+}
+
+/// A valve opening's marker: a sphere over the strut's chassis mount with the kick in newtons,
+/// locked to the chassis frame, for [`KICK_MARKER_SECS`].
+fn kick_entity(
+    c: Corner,
+    mount: &StrutMount,
+    chassis_frame: &str,
+    kick_force_n: f64,
+    t: u64,
+) -> SceneEntity {
+    let [x, y, z] = mount.chassis_point_m;
+    let at = [x, y, z + KICK_MARKER_LIFT_M];
+    let secs = KICK_MARKER_SECS.trunc();
+    SceneEntity {
+        timestamp: Some(timestamp(t)),
+        frame_id: chassis_frame.to_owned(),
+        id: format!("kicks/{}", c.key()),
+        lifetime: foxglove::schemas::Duration::new_checked(
+            secs as i32,
+            ((KICK_MARKER_SECS - secs) * 1e9).round() as u32,
+        ),
+        frame_locked: true,
+        spheres: vec![SpherePrimitive {
+            pose: Some(pose(at, IDENTITY)),
+            size: Some(Vector3 {
+                x: 0.18,
+                y: 0.18,
+                z: 0.18,
+            }),
+            color: Some(color(KICK_COLOR)),
+        }],
+        texts: vec![TextPrimitive {
+            pose: Some(pose([at[0], at[1], at[2] + 0.15], IDENTITY)),
+            billboard: true,
+            font_size: 16.0,
+            scale_invariant: true,
+            color: Some(color(KICK_COLOR)),
+            text: kick_label(c, kick_force_n),
+        }],
+        ..SceneEntity::default()
     }
 }
 

@@ -6,8 +6,8 @@
 
 use airride_driver::{Gate, Path};
 use airride_road::Road;
-use airride_sim::RunModel;
 use airride_sim::articulation::{Geometry, Transform};
+use airride_sim::{Corner, RunModel};
 
 /// Side of a ground tile [m] (a checkerboard that makes the motion visible on a flat road).
 const GROUND_TILE_M: f64 = 5.0;
@@ -70,7 +70,7 @@ pub struct SceneLink {
 }
 
 /// The static scene of a run.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
     /// The car's links, in the articulation's order (the order of
     /// [`airride_sim::kinematics::Kinematics::links`]).
@@ -84,6 +84,10 @@ pub struct Scene {
     pub cones: Vec<[f64; 3]>,
     /// Lane lines of the gates, one polyline each [m].
     pub gate_lines: Vec<Vec<[f64; 3]>>,
+    /// The four struts, in [`Corner::ALL`] order.
+    pub struts: Vec<StrutMount>,
+    /// What is drawn in the follow frame and where its views look from.
+    pub follow: FollowFrame,
 }
 
 /// Corner colours of plots and force arrows: fl, fr, rl, rr.
@@ -161,12 +165,36 @@ impl Scene {
             .unwrap_or_default();
         let (cones, gate_lines) = gate_geometry(&model.gates, &model.road);
         let road = profile_mesh(&model.road).into_iter().collect();
+        let art = &model.vehicle.articulation;
+        let struts = Corner::ALL
+            .iter()
+            .map(|&c| {
+                let layout = &model.vehicle.corners[c];
+                let joint = &art.joints[layout.suspension_joint];
+                let carrier_point = art.links[layout.carrier_link]
+                    .visuals
+                    .first()
+                    .map_or(Transform::IDENTITY.translation, |v| {
+                        v.link_from_visual.translation
+                    });
+                let chassis_point = joint.parent_from_joint.transform_point(carrier_point)
+                    + layout.strut_axis_in_chassis * STRUT_LENGTH_M;
+                StrutMount {
+                    chassis_link: joint.parent,
+                    carrier_link: layout.carrier_link,
+                    chassis_point_m: chassis_point.to_array(),
+                    carrier_point_m: carrier_point.to_array(),
+                }
+            })
+            .collect();
         Self {
             links,
             road,
             path,
             cones,
             gate_lines,
+            struts,
+            follow: FollowFrame::new(model),
         }
     }
 }
@@ -374,6 +402,230 @@ fn gate_geometry(gates: &[Gate], road: &Road) -> (Vec<[f64; 3]>, Vec<Vec<[f64; 3
     (cones, lines)
 }
 
+// ---------------------------------------------------------------------------------------------
+// The suspension and the views locked to the car.
+
+/// Drawn length of a strut at design ride height [m]: from its carrier mount up along the strut
+/// axis to its chassis mount. The drawn strut shortens by the stroke (positive in compression).
+pub const STRUT_LENGTH_M: f64 = 0.50;
+/// Radius of a drawn strut [m].
+pub const STRUT_RADIUS_M: f64 = 0.035;
+/// A strut whose valve is open (the auxiliary chamber connected: the soft spring): green.
+pub const VALVE_OPEN_COLOR: [u8; 4] = [20, 150, 60, 255];
+/// A strut whose valve is closed (the main chamber alone: the hard spring): red.
+pub const VALVE_CLOSED_COLOR: [u8; 4] = [200, 30, 30, 255];
+/// The marker of a valve opening, drawn over the strut's chassis mount.
+pub const KICK_COLOR: [u8; 4] = [225, 120, 0, 255];
+/// How long a valve opening's marker stays after the opening [s].
+pub const KICK_MARKER_SECS: f64 = 0.5;
+/// Height of a valve opening's marker above the strut's chassis mount [m].
+pub const KICK_MARKER_LIFT_M: f64 = 0.35;
+/// Decimals of the roll and pitch written in the attitude label (degrees).
+pub const ATTITUDE_DECIMALS: usize = 2;
+/// Colour of the level and plumb reference lines of the follow frame.
+pub const REFERENCE_COLOR: [u8; 4] = [255, 255, 255, 255];
+/// Colour of the attitude label (dark, on the viewer's light label box).
+pub const ATTITUDE_COLOR: [u8; 4] = [20, 25, 70, 255];
+
+/// Where one corner's strut is drawn: a point of the chassis and a point of the wheel carrier,
+/// each in its link's frame (posed every sample from the links' poses).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrutMount {
+    /// The chassis link (the suspension joint's parent), an index into the links.
+    pub chassis_link: usize,
+    /// The carrier link (the suspension joint's child).
+    pub carrier_link: usize,
+    /// The chassis mount in the chassis link frame [m]: the carrier mount at zero stroke,
+    /// [`STRUT_LENGTH_M`] up the strut axis.
+    pub chassis_point_m: [f64; 3],
+    /// The carrier mount in the carrier link frame [m]: the origin of the carrier's first
+    /// visual (the URDF draws the carrier inboard of the wheel), else the carrier origin.
+    pub carrier_point_m: [f64; 3],
+}
+
+/// Rotates `v` by the unit quaternion `q` (x, y, z, w).
+fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+    let u = [q[0], q[1], q[2]];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let uv = cross(u, v);
+    let uuv = cross(u, uv);
+    [0, 1, 2].map(|i| v[i] + 2.0 * (q[3] * uv[i] + uuv[i]))
+}
+
+/// A point of a link in the world, from the link's pose [m].
+fn in_world(link: &airride_sim::kinematics::LinkMotion, p: [f64; 3]) -> [f64; 3] {
+    let q = link.rotation;
+    let r = rotate([q.x, q.y, q.z, q.w], p);
+    let o = link.origin;
+    [o.x + r[0], o.y + r[1], o.z + r[2]]
+}
+
+impl StrutMount {
+    /// The strut's two ends in the world, chassis mount first [m].
+    pub fn world(&self, kinematics: &airride_sim::kinematics::Kinematics) -> [[f64; 3]; 2] {
+        [
+            in_world(&kinematics.links[self.chassis_link], self.chassis_point_m),
+            in_world(&kinematics.links[self.carrier_link], self.carrier_point_m),
+        ]
+    }
+
+    /// Where a valve opening's marker is drawn in the world: over the chassis mount [m].
+    pub fn kick_marker(&self, kinematics: &airride_sim::kinematics::Kinematics) -> [f64; 3] {
+        let [x, y, z] = self.chassis_point_m;
+        in_world(
+            &kinematics.links[self.chassis_link],
+            [x, y, z + KICK_MARKER_LIFT_M],
+        )
+    }
+}
+
+/// The colour of a strut: [`VALVE_OPEN_COLOR`] or [`VALVE_CLOSED_COLOR`].
+pub fn valve_color(open: bool) -> [u8; 4] {
+    if open {
+        VALVE_OPEN_COLOR
+    } else {
+        VALVE_CLOSED_COLOR
+    }
+}
+
+/// The controller's mode by its `controller_state` code, as `docs/model/controllers.md` names
+/// the states.
+pub fn controller_mode_name(code: u8) -> &'static str {
+    match code {
+        0 => "SOFT",
+        1 => "HARD",
+        2 => "WAIT_OPEN",
+        3 => "INV_OPEN",
+        _ => "?",
+    }
+}
+
+/// A strut's label: the corner and the controller's mode (`FL HARD`); the strut's colour tells
+/// the valve.
+pub fn strut_label(corner: airride_sim::Corner, c: &airride_sim::CornerRecord) -> String {
+    format!(
+        "{} {}",
+        corner.key().to_uppercase(),
+        controller_mode_name(c.controller_state)
+    )
+}
+
+/// A valve opening's label, with the kick it causes (`FL opens: kick +812 N`).
+pub fn kick_label(corner: airride_sim::Corner, kick_force_n: f64) -> String {
+    format!(
+        "{} opens: kick {:+.0} N",
+        corner.key().to_uppercase(),
+        kick_force_n
+    )
+}
+
+/// The body's roll and pitch in degrees with [`ATTITUDE_DECIMALS`] decimals
+/// (`roll +3.92°  pitch -0.41°`): the CSV's `roll_rad` and `pitch_rad`, converted.
+pub fn attitude_label(record: &airride_sim::StepRecord) -> String {
+    format!(
+        "roll {:+.*}°  pitch {:+.*}°",
+        ATTITUDE_DECIMALS,
+        record.roll_rad.to_degrees(),
+        ATTITUDE_DECIMALS,
+        record.pitch_rad.to_degrees()
+    )
+}
+
+/// What is drawn in the follow frame (the car's position on the ground and its heading, without
+/// roll and pitch; x forward, y left, z up from the ground under the CoG) and where its views
+/// look from, from the body's visual extent at design ride height.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FollowFrame {
+    /// Wheel-centre height above the ground at design ride height [m].
+    pub wheel_centre_height_m: f64,
+    /// The body's visual extent at design ride height: (min, max) per axis [m].
+    pub body_min_m: [f64; 3],
+    /// See `body_min_m`.
+    pub body_max_m: [f64; 3],
+    /// Level and plumb lines behind the body: across it at its shoulder and up its centre line
+    /// (the rear view shows roll against them).
+    pub rear_reference_lines: Vec<Vec<[f64; 3]>>,
+    /// Level and plumb lines beside the body on its left: along it at its shoulder and up
+    /// beside the CoG (the side view shows pitch against them).
+    pub side_reference_lines: Vec<Vec<[f64; 3]>>,
+    /// Where the attitude label sits: above the roof [m].
+    pub label_position_m: [f64; 3],
+}
+
+impl FollowFrame {
+    fn new(model: &RunModel) -> Self {
+        let vehicle = &model.vehicle;
+        let h = vehicle.design_cog_height_m;
+        let wheel_centre_height_m = h + Corner::ALL
+            .iter()
+            .map(|&c| vehicle.corners[c].wheel_centre_in_chassis.z)
+            .sum::<f64>()
+            / 4.0;
+        // The chassis boxes' extent (rotations of the boxes ignored), else the wheels'.
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        let chassis = &vehicle.articulation.links[vehicle.articulation.root];
+        for v in &chassis.visuals {
+            if let Geometry::Box { size_m } = v.geometry {
+                let c = v.link_from_visual.translation.to_array();
+                for i in 0..3 {
+                    lo[i] = lo[i].min(c[i] - 0.5 * size_m[i]);
+                    hi[i] = hi[i].max(c[i] + 0.5 * size_m[i]);
+                }
+            }
+        }
+        if !lo.iter().chain(&hi).all(|v| v.is_finite()) {
+            let half = 0.5 * vehicle.wheelbase_m.max(1.0);
+            let side = 0.5 * vehicle.track_m.max(1.0);
+            (lo, hi) = ([-half - 0.8, -side, -0.3], [half + 0.8, side, 0.5]);
+        }
+        let body_min_m = [lo[0], lo[1], lo[2] + h];
+        let body_max_m = [hi[0], hi[1], hi[2] + h];
+        // The shoulder: the top of the lowest box.
+        let shoulder = chassis
+            .visuals
+            .iter()
+            .filter_map(|v| match v.geometry {
+                Geometry::Box { size_m } => {
+                    let c = v.link_from_visual.translation.to_array();
+                    Some((c[2] - 0.5 * size_m[2], c[2] + 0.5 * size_m[2]))
+                }
+                _ => None,
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map_or(body_max_m[2], |(_, top)| top + h);
+        let half_track = 0.5 * vehicle.track_m.max(1.0);
+        let rear_x = body_min_m[0] - 0.3;
+        let side_y = half_track + 0.45;
+        let reach_y = half_track + 0.9;
+        let roof = body_max_m[2];
+        let rear_reference_lines = vec![
+            vec![[rear_x, -reach_y, shoulder], [rear_x, reach_y, shoulder]],
+            vec![[rear_x, 0.0, 0.0], [rear_x, 0.0, roof + 0.1]],
+        ];
+        let side_reference_lines = vec![
+            vec![
+                [body_min_m[0] - 0.6, side_y, shoulder],
+                [body_max_m[0] + 0.6, side_y, shoulder],
+            ],
+            vec![[0.0, side_y, 0.0], [0.0, side_y, roof + 0.1]],
+        ];
+        Self {
+            wheel_centre_height_m,
+            body_min_m,
+            body_max_m,
+            rear_reference_lines,
+            side_reference_lines,
+            label_position_m: [0.0, 0.0, roof + 0.5],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -399,6 +651,39 @@ mod tests {
         assert_eq!(tiler.reach(45.0, 1.0).len(), 3);
         assert_eq!(tiler.blocks(), 12);
         assert!(tiler.reach(f64::NAN, 0.0).is_empty());
+    }
+
+    #[test]
+    fn rotate_turns_vectors_by_a_unit_quaternion() {
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        // 90° about z: x onto y.
+        let r = rotate([0.0, 0.0, h, h], [1.0, 0.0, 0.0]);
+        assert!((r[0]).abs() < 1e-12 && (r[1] - 1.0).abs() < 1e-12 && r[2].abs() < 1e-12);
+        assert_eq!(
+            rotate([0.0, 0.0, 0.0, 1.0], [1.0, 2.0, 3.0]),
+            [1.0, 2.0, 3.0]
+        );
+    }
+
+    #[test]
+    fn labels_carry_the_record_s_numbers() {
+        let mut record = airride_sim::StepRecord {
+            roll_rad: 3.916_f64.to_radians(),
+            pitch_rad: -0.7_f64.to_radians(),
+            ..Default::default()
+        };
+        assert_eq!(attitude_label(&record), "roll +3.92°  pitch -0.70°");
+        record.corners[Corner::RearLeft].controller_state = 3;
+        assert_eq!(
+            strut_label(Corner::RearLeft, &record.corners[Corner::RearLeft]),
+            "RL INV_OPEN"
+        );
+        assert_eq!(
+            kick_label(Corner::FrontRight, -1462.06),
+            "FR opens: kick -1462 N"
+        );
+        assert_eq!(controller_mode_name(9), "?");
+        assert_ne!(valve_color(true), valve_color(false));
     }
 
     #[test]

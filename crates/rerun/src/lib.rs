@@ -9,8 +9,19 @@
 //! - `world/tire_forces`: the four tires' road-plane forces (longitudinal and lateral) as arrows
 //!   at the contact points (`FORCE_ARROW_M_PER_N` of the record crate's scene, metres per
 //!   newton);
+//! - `world/struts/<corner>`: each strut as a line from its chassis mount to its carrier mount,
+//!   posed with the car, green with its valve open and red with it closed, labelled with the
+//!   corner, the controller's mode and the valve (colour and label logged on the samples where
+//!   they change);
+//! - `world/car/<chassis>/kicks/<corner>`: a marker over a strut's chassis mount with the kick
+//!   in newtons, shown for `KICK_MARKER_SECS` from each sample on which the valve opens;
 //! - `world/follow`: the car's position on the ground and its heading, without roll and pitch:
-//!   the origin of the default 3D view, a chase camera in which the body rolls and pitches;
+//!   the origin of the default 3D views (chase, rear and side), in which the body rolls and
+//!   pitches; `world/follow/reference/{rear,side}`: level and plumb lines behind and beside the
+//!   body; `world/follow/cameras/{rear,side}`: the long-lens cameras the rear and side views
+//!   look through;
+//!   `world/follow/attitude`: a label above the roof with the body's roll and pitch in degrees,
+//!   every posed sample;
 //! - `signals/<name>`: every whole-vehicle signal of the CSV, same name, same numbers;
 //!   `signals/corners/<name>`: every corner signal as four series fl, fr, rl, rr;
 //! - `plots/roll_deg`, `plots/pitch_deg`: roll and pitch in degrees, for the default blueprint.
@@ -21,8 +32,10 @@
 use std::path::{Path, PathBuf};
 
 use airride_record::scene::{
-    CORNER_COLORS, FORCE_ARROW_M_PER_N, GroundTiler, LinkVisual, Scene, SurfaceMesh,
-    force_arrow_origin, ground_force_in_world,
+    ATTITUDE_COLOR, CORNER_COLORS, FORCE_ARROW_M_PER_N, GroundTiler, KICK_COLOR,
+    KICK_MARKER_LIFT_M, KICK_MARKER_SECS, LinkVisual, REFERENCE_COLOR, STRUT_RADIUS_M, Scene,
+    StrutMount, SurfaceMesh, attitude_label, force_arrow_origin, ground_force_in_world, kick_label,
+    strut_label, valve_color,
 };
 use airride_record::signals::{Sample, Sampler};
 use airride_record::{CORNER_SIGNALS, PartialPath, RecordError, Staged, VEHICLE_SIGNALS};
@@ -30,8 +43,10 @@ use airride_sim::articulation::Geometry;
 use airride_sim::kinematics::Kinematics;
 use airride_sim::{Corner, RunModel, StepRecord};
 use rerun::blueprint::{
-    Blueprint, ContainerLike, Horizontal, Spatial3DView, TimeSeriesView, Vertical,
+    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView, TimePanel,
+    TimeSeriesView, Vertical,
 };
+use rerun::external::re_sdk_types::blueprint::components::PanelState;
 use rerun::{RecordingStream, RecordingStreamBuilder, TimeColumn};
 
 /// The timeline every temporal entity is logged on: simulated time since the start of the run.
@@ -118,6 +133,21 @@ fn probe_viewer_within(url: &str, timeout: std::time::Duration) -> Result<(), St
 /// Samples buffered before a bulk send: one second of a 1 kHz run.
 const FLUSH_SAMPLES: usize = 1000;
 
+/// Most bulk sends a recording file may take and still carry an RRD footer. The footer's
+/// manifest lists every chunk (one per entity per send, ~0.8 kB each) and the SDK keeps it in
+/// memory until the file is closed, so it grows with the recording: 64 sends (64 s at 1 kHz,
+/// 640 s at 100 Hz) hold it to about 5 MB. Longer recordings are written without a footer, so
+/// memory stays flat whatever the run's length; `rerun rrd optimize` adds one afterwards.
+const MAX_SENDS_WITH_FOOTER: u64 = 64;
+
+/// Whether `model`'s recording is short enough to carry an RRD footer.
+fn writes_footer(model: &RunModel) -> bool {
+    let samples = model
+        .steps_total()
+        .div_ceil(u64::from(model.record_every_steps.max(1)));
+    samples.div_ceil(FLUSH_SAMPLES as u64) <= MAX_SENDS_WITH_FOOTER
+}
+
 /// Where a recording goes.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Target {
@@ -148,8 +178,54 @@ pub struct RerunRecorder {
     file: Option<PartialPath>,
     sampler: Sampler,
     link_paths: Vec<String>,
+    struts: Vec<StrutMount>,
+    kick_paths: [String; 4],
+    /// Per corner: the valve and controller state last logged (colour and label).
+    strut_styles: [Option<(bool, u8)>; 4],
+    /// Per corner: until when a valve opening's marker shows [s].
+    kick_until_s: [Option<f64>; 4],
     ground: GroundTiler,
     buffers: Buffers,
+}
+
+/// Entity paths of the corners' struts and kick markers.
+fn strut_path(c: Corner) -> String {
+    format!("world/struts/{}", c.key())
+}
+
+/// The entity of a corner's kick marker: a child of the chassis link's entity, so that it
+/// moves with the body.
+fn kick_path(scene: &Scene, c: Corner) -> String {
+    let chassis = scene.struts[c as usize].chassis_link;
+    format!("world/car/{}/kicks/{}", scene.links[chassis].name, c.key())
+}
+
+fn color(rgba: [u8; 4]) -> rerun::Color {
+    let [r, g, b, a] = rgba;
+    rerun::Color::from_unmultiplied_rgba(r, g, b, a)
+}
+
+/// Samples of a sparse per-corner series: times and one value each.
+#[derive(Debug)]
+struct Events<T> {
+    times_s: Vec<f64>,
+    values: Vec<T>,
+}
+
+impl<T> Default for Events<T> {
+    fn default() -> Self {
+        Self {
+            times_s: Vec::new(),
+            values: Vec::new(),
+        }
+    }
+}
+
+impl<T> Events<T> {
+    fn push(&mut self, time_s: f64, value: T) {
+        self.times_s.push(time_s);
+        self.values.push(value);
+    }
 }
 
 #[derive(Debug, Default)]
@@ -171,6 +247,14 @@ struct Buffers {
     follow_rotations: Vec<[f32; 4]>,
     arrow_origins: Vec<[f32; 3]>,
     arrow_vectors: Vec<[f32; 3]>,
+    /// Per pose sample: the attitude label.
+    attitude: Vec<String>,
+    /// Per corner, per pose sample: the strut's two ends.
+    struts: [Vec<[[f32; 3]; 2]>; 4],
+    /// Per corner, where valve or controller state changed: colour and label.
+    strut_styles: [Events<([u8; 4], String)>; 4],
+    /// Per corner: a marker's label when the valve opens, `None` when the marker goes.
+    kicks: [Events<Option<String>>; 4],
 }
 
 fn v3(p: [f64; 3]) -> [f32; 3] {
@@ -184,19 +268,62 @@ fn rerun_error(target: &Target, e: impl std::fmt::Display) -> RecordError {
     }
 }
 
-/// The default layout: the 3D view of the car beside the plots of roll and pitch, with the
-/// strokes and the valve states below them. The 3D view's origin is `world/follow`, which moves
-/// and turns with the car but neither rolls nor pitches: a chase camera behind and to the left
-/// of the car, in which the body's roll and pitch show against the road.
-pub fn default_blueprint() -> DefaultBlueprint {
-    let car: ContainerLike = Spatial3DView::new("Car")
-        .with_origin("/world/follow")
-        .with_contents(["/world/**"])
-        .into();
-    let car_view_path = match &car {
-        ContainerLike::View(view) => view.blueprint_path().to_string(),
-        _ => unreachable!("a view converts to ContainerLike::View"),
+/// The default layout: three 3D views of the car beside the plots of roll and pitch, the strokes
+/// and the valve states. The 3D views' origin is `world/follow`, which moves and turns with the
+/// car but neither rolls nor pitches, so the body's roll and pitch show against the road and
+/// the reference lines: a chase view behind, above and to the left of the car, looking down the
+/// road ahead; below it, a rear view at wheel-centre height looking forward (roll) and a side
+/// view from the left at wheel-centre height (pitch).
+pub fn default_blueprint(scene: &Scene) -> DefaultBlueprint {
+    // Each view shows the world but the cameras of the other views and the corners it cannot
+    // see (the front struts hide behind the rear wheels from behind, the right ones behind the
+    // body from the left), whose labels would cover the visible corners'.
+    let view = |name: &str, camera: Option<&str>, hidden: &[Corner]| -> (ContainerLike, String) {
+        let mut contents = vec!["+ /world/**".to_owned()];
+        for other in [REAR_CAMERA, SIDE_CAMERA] {
+            if camera != Some(other) {
+                contents.push(format!("- /{other}"));
+            }
+        }
+        // Each close view shows its own reference lines only.
+        match camera {
+            // The path runs under the rear camera: drawn there, it would fill the view.
+            Some(REAR_CAMERA) => {
+                contents.extend([format!("- /{SIDE_REFERENCE}"), "- /world/path".to_owned()])
+            }
+            Some(SIDE_CAMERA) => contents.push(format!("- /{REAR_REFERENCE}")),
+            _ => {}
+        }
+        for &c in hidden {
+            contents.push(format!("- /{}", strut_path(c)));
+            contents.push(format!("- /{}", kick_path(scene, c)));
+        }
+        let mut view = Spatial3DView::new(name)
+            .with_origin("/world/follow")
+            .with_contents(contents);
+        if camera.is_none() {
+            // Seen from afar, the struts' labels would hide the car: colours only.
+            view =
+                view.with_defaults(&rerun::LineStrips3D::update_fields().with_show_labels(false));
+        }
+        let view: ContainerLike = view.into();
+        let path = match &view {
+            ContainerLike::View(view) => view.blueprint_path().to_string(),
+            _ => unreachable!("a view converts to ContainerLike::View"),
+        };
+        (view, path)
     };
+    let (chase, chase_path) = view(CHASE_VIEW, None, &[]);
+    let (rear, rear_path) = view(
+        REAR_VIEW,
+        Some(REAR_CAMERA),
+        &[Corner::FrontLeft, Corner::FrontRight],
+    );
+    let (side, side_path) = view(
+        SIDE_VIEW,
+        Some(SIDE_CAMERA),
+        &[Corner::FrontRight, Corner::RearRight],
+    );
     let plots = Vertical::new([
         ContainerLike::from(TimeSeriesView::new("Roll [deg]").with_contents(["/plots/roll_deg"])),
         TimeSeriesView::new("Pitch [deg]")
@@ -209,26 +336,91 @@ pub fn default_blueprint() -> DefaultBlueprint {
             .with_contents(["/signals/corners/valve_open"])
             .into(),
     ]);
+    let cars =
+        Vertical::new([chase, Horizontal::new([rear, side]).into()]).with_row_shares([0.55, 0.45]);
+    let f = &scene.follow;
+    let wc = f.wheel_centre_height_m as f32;
+    let [x0, _, _] = f.body_min_m.map(|v| v as f32);
+    let [x1, y1, _] = f.body_max_m.map(|v| v as f32);
     DefaultBlueprint {
         layout: Blueprint::new(
-            Horizontal::new([car, plots.into()]).with_column_shares([0.58, 0.42]),
+            Horizontal::new([cars.into(), plots.into()]).with_column_shares([0.62, 0.38]),
+        )
+        .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
+        .with_time_panel(
+            TimePanel::new()
+                .with_state(PanelState::Collapsed)
+                .with_timeline(TIMELINE),
         ),
-        car_view_path,
-        // In the follow frame: 9 m behind, 5 m to the left, 10 m up, looking down at the car
-        // (high enough to see the force arrows on the far side of the body).
-        eye_m: [-9.0, 5.0, 10.0],
-        look_at_m: [0.0, 0.0, 0.5],
+        eyes: vec![
+            // Behind, to the left and above, looking down the road ahead: the gates and lanes
+            // the car is about to take are in view.
+            Eye {
+                view_path: chase_path,
+                position_m: [x0 - 8.0, 5.0, 9.0],
+                look_at_m: [x1 + 7.0, 0.0, 0.0],
+                tracking: None,
+            },
+            // Behind the car at wheel-centre height, looking forward along its heading, through
+            // a long lens (nearly no perspective: the body's outline and the struts beside it).
+            Eye {
+                view_path: rear_path,
+                position_m: [x0 - REAR_EYE_DISTANCE_M, 0.0, wc],
+                look_at_m: [0.0, 0.0, wc],
+                tracking: Some(REAR_CAMERA),
+            },
+            // Beside the car on its left at wheel-centre height, looking across it.
+            Eye {
+                view_path: side_path,
+                position_m: [0.0, y1 + SIDE_EYE_DISTANCE_M, wc],
+                look_at_m: [0.0, 0.0, wc],
+                tracking: Some(SIDE_CAMERA),
+            },
+        ],
     }
 }
 
-/// The default blueprint: the layout, and the 3D view's camera (a view property the layout API
+/// The 3D views' names.
+pub const CHASE_VIEW: &str = "Chase";
+/// See [`CHASE_VIEW`].
+pub const REAR_VIEW: &str = "Rear (roll)";
+/// See [`CHASE_VIEW`].
+pub const SIDE_VIEW: &str = "Side (pitch)";
+/// The cameras the rear and side views look through (pinholes in the follow frame, with the
+/// long lenses the viewer's own eye does not have).
+pub const REAR_CAMERA: &str = "world/follow/cameras/rear";
+/// See [`REAR_CAMERA`].
+pub const SIDE_CAMERA: &str = "world/follow/cameras/side";
+/// The level and plumb lines behind the body (roll) and beside it (pitch).
+pub const REAR_REFERENCE: &str = "world/follow/reference/rear";
+/// See [`REAR_REFERENCE`].
+pub const SIDE_REFERENCE: &str = "world/follow/reference/side";
+/// Distance of the rear view's eye behind the body [m].
+const REAR_EYE_DISTANCE_M: f32 = 15.0;
+/// Its vertical field of view [rad].
+const REAR_FOV_Y_RAD: f32 = 0.17;
+/// Distance of the side view's eye beside the body [m].
+const SIDE_EYE_DISTANCE_M: f32 = 16.0;
+/// Its vertical field of view [rad].
+const SIDE_FOV_Y_RAD: f32 = 0.25;
+
+/// A 3D view's camera, in the view's origin frame.
+#[derive(Debug)]
+struct Eye {
+    view_path: String,
+    position_m: [f32; 3],
+    look_at_m: [f32; 3],
+    /// The camera entity the eye looks through, if any.
+    tracking: Option<&'static str>,
+}
+
+/// The default blueprint: the layout, and the 3D views' cameras (a view property the layout API
 /// does not set, logged into the same blueprint).
 #[derive(Debug)]
 pub struct DefaultBlueprint {
     layout: Blueprint,
-    car_view_path: String,
-    eye_m: [f32; 3],
-    look_at_m: [f32; 3],
+    eyes: Vec<Eye>,
 }
 
 impl DefaultBlueprint {
@@ -260,12 +452,15 @@ impl DefaultBlueprint {
             .collect();
         let (eye, eye_storage) = RecordingStreamBuilder::from_store_id(&blueprint_id).memory()?;
         eye.set_time_sequence("blueprint", 0);
-        eye.log(
-            format!("{}/EyeControls3D", self.car_view_path),
-            &EyeControls3D::new()
-                .with_position(self.eye_m)
-                .with_look_target(self.look_at_m),
-        )?;
+        for e in &self.eyes {
+            let mut controls = EyeControls3D::new()
+                .with_position(e.position_m)
+                .with_look_target(e.look_at_m);
+            if let Some(camera) = e.tracking {
+                controls = controls.with_tracking_entity(format!("/{camera}"));
+            }
+            eye.log(format!("{}/EyeControls3D", e.view_path), &controls)?;
+        }
         blueprint.extend(
             eye_storage
                 .take()
@@ -288,8 +483,13 @@ impl RerunRecorder {
         let (rec, file) = match &target {
             Target::File(path) => {
                 let file = PartialPath::new(path)?;
+                let options = rerun::sink::FileSinkOptions {
+                    write_footer: writes_footer(model),
+                };
+                let sink = rerun::sink::FileSink::with_options(file.partial(), options)
+                    .map_err(|e| rerun_error(&target, e))?;
                 let rec = builder
-                    .save(file.partial())
+                    .set_sinks((sink,))
                     .map_err(|e| rerun_error(&target, e))?;
                 (rec, Some(file))
             }
@@ -301,10 +501,10 @@ impl RerunRecorder {
                 (rec, None)
             }
         };
-        default_blueprint()
+        let scene = Scene::new(model);
+        default_blueprint(&scene)
             .send(&rec)
             .map_err(|e| rerun_error(&target, e))?;
-        let scene = Scene::new(model);
         let link_paths: Vec<String> = scene
             .links
             .iter()
@@ -319,6 +519,10 @@ impl RerunRecorder {
             file,
             sampler: Sampler::new(model.record_every_steps, options.pose_every_samples),
             link_paths,
+            struts: scene.struts.clone(),
+            kick_paths: Corner::ALL.map(|c| kick_path(&scene, c)),
+            strut_styles: [None; 4],
+            kick_until_s: [None; 4],
             ground,
             buffers: Buffers {
                 vehicle: vec![Vec::new(); VEHICLE_SIGNALS.len()],
@@ -383,6 +587,82 @@ impl RerunRecorder {
                 )
                 .with_radii([0.04]),
         )?;
+        // The struts' radii never change; colours and labels change with the valves.
+        for c in Corner::ALL {
+            rec.log_static(
+                strut_path(c),
+                &rerun::LineStrips3D::update_fields().with_radii([STRUT_RADIUS_M as f32]),
+            )?;
+        }
+        // The kick markers sit over the chassis mounts, in the chassis frame.
+        for c in Corner::ALL {
+            rec.log_static(
+                kick_path(scene, c),
+                &rerun::Points3D::update_fields()
+                    .with_radii([0.09])
+                    .with_colors([color(KICK_COLOR)])
+                    .with_show_labels(true),
+            )?;
+        }
+        let f = &scene.follow;
+        let wc = f.wheel_centre_height_m as f32;
+        let cameras = [
+            (
+                REAR_CAMERA,
+                [f.body_min_m[0] as f32 - REAR_EYE_DISTANCE_M, 0.0, wc],
+                // Looking along +x: the follow frame's own axes.
+                [0.0, 0.0, 0.0, 1.0],
+                REAR_FOV_Y_RAD,
+            ),
+            (
+                SIDE_CAMERA,
+                [0.0, f.body_max_m[1] as f32 + SIDE_EYE_DISTANCE_M, wc],
+                // Looking along -y: turned -90° about z.
+                [
+                    0.0,
+                    0.0,
+                    -std::f32::consts::FRAC_1_SQRT_2,
+                    std::f32::consts::FRAC_1_SQRT_2,
+                ],
+                SIDE_FOV_Y_RAD,
+            ),
+        ];
+        for (path, at, q, fov_y) in cameras {
+            rec.log_static(
+                path,
+                &rerun::Transform3D::from_translation(at)
+                    .with_quaternion(rerun::Quaternion::from_xyzw(q)),
+            )?;
+            rec.log_static(
+                path,
+                &rerun::Pinhole::from_fov_and_aspect_ratio(fov_y, 1.4)
+                    .with_camera_xyz(rerun::components::ViewCoordinates::FLU)
+                    .with_image_plane_distance(0.05),
+            )?;
+        }
+        for (path, lines) in [
+            (REAR_REFERENCE, &f.rear_reference_lines),
+            (SIDE_REFERENCE, &f.side_reference_lines),
+        ] {
+            rec.log_static(
+                path,
+                &rerun::LineStrips3D::new(
+                    lines
+                        .iter()
+                        .map(|l| l.iter().map(|&p| v3(p)).collect::<Vec<_>>()),
+                )
+                .with_colors([color(REFERENCE_COLOR)])
+                .with_radii([0.012]),
+            )?;
+        }
+        rec.log_static(
+            "world/follow/attitude",
+            &rerun::Points3D::update_fields()
+                .with_positions([v3(f.label_position_m)])
+                .with_radii([0.02])
+                .with_colors([color(ATTITUDE_COLOR)])
+                .with_show_labels(true),
+        )?;
         let corner_names = Corner::ALL.map(|c| c.key());
         let corner_lines = rerun::SeriesLines::new()
             .with_names(corner_names)
@@ -429,6 +709,25 @@ impl RerunRecorder {
         }
         b.roll_deg.push(record.roll_rad.to_degrees());
         b.pitch_deg.push(record.pitch_rad.to_degrees());
+        for c in Corner::ALL {
+            let (i, corner) = (c as usize, &record.corners[c]);
+            let state = (corner.valve_open, corner.controller_state);
+            let previous = self.strut_styles[i].replace(state);
+            if previous != Some(state) {
+                b.strut_styles[i].push(
+                    record.time_s,
+                    (valve_color(corner.valve_open), strut_label(c, corner)),
+                );
+            }
+            let opened = corner.valve_open && previous.is_some_and(|(open, _)| !open);
+            if opened {
+                b.kicks[i].push(record.time_s, Some(kick_label(c, corner.kick_force_n)));
+                self.kick_until_s[i] = Some(record.time_s + KICK_MARKER_SECS);
+            } else if self.kick_until_s[i].is_some_and(|until| record.time_s >= until) {
+                b.kicks[i].push(record.time_s, None);
+                self.kick_until_s[i] = None;
+            }
+        }
         if pose {
             let blocks = self
                 .ground
@@ -451,6 +750,10 @@ impl RerunRecorder {
             ]);
             b.follow_rotations
                 .push([0.0, 0.0, half_s as f32, half_c as f32]);
+            b.attitude.push(attitude_label(record));
+            for (strut, mount) in b.struts.iter_mut().zip(&self.struts) {
+                strut.push(mount.world(kinematics).map(v3));
+            }
             for c in Corner::ALL {
                 b.arrow_origins.push(v3(force_arrow_origin(record, c)));
                 let f = ground_force_in_world(record, c);
@@ -501,6 +804,47 @@ impl RerunRecorder {
             )?;
             b.times_s.clear();
         }
+        for (c, styles) in Corner::ALL.into_iter().zip(&mut b.strut_styles) {
+            if styles.times_s.is_empty() {
+                continue;
+            }
+            let time = TimeColumn::new_duration_secs(TIMELINE, styles.times_s.drain(..));
+            let (colors, labels): (Vec<_>, Vec<_>) = styles
+                .values
+                .drain(..)
+                .map(|(rgba, label)| (color(rgba), label))
+                .unzip();
+            rec.send_columns(
+                strut_path(c),
+                [time],
+                rerun::LineStrips3D::update_fields()
+                    .with_colors(colors)
+                    .with_labels(labels)
+                    .columns_of_unit_batches()?,
+            )?;
+        }
+        for ((c, kicks), mount) in Corner::ALL.into_iter().zip(&mut b.kicks).zip(&self.struts) {
+            if kicks.times_s.is_empty() {
+                continue;
+            }
+            let time = TimeColumn::new_duration_secs(TIMELINE, kicks.times_s.drain(..));
+            let lengths: Vec<usize> = kicks
+                .values
+                .iter()
+                .map(|v| usize::from(v.is_some()))
+                .collect();
+            let [x, y, z] = mount.chassis_point_m;
+            let at = v3([x, y, z + KICK_MARKER_LIFT_M]);
+            let labels: Vec<String> = kicks.values.drain(..).flatten().collect();
+            rec.send_columns(
+                self.kick_paths[c as usize].as_str(),
+                [time],
+                rerun::Points3D::update_fields()
+                    .with_positions(std::iter::repeat_n(at, labels.len()))
+                    .with_labels(labels)
+                    .columns(lengths)?,
+            )?;
+        }
         if !b.pose_times_s.is_empty() {
             let time = || TimeColumn::new_duration_secs(TIMELINE, b.pose_times_s.iter().copied());
             for (i, path) in self.link_paths.iter().enumerate() {
@@ -538,6 +882,22 @@ impl RerunRecorder {
                     .with_vectors(b.arrow_vectors.drain(..))
                     .columns(std::iter::repeat_n(4, n))?,
             )?;
+            rec.send_columns(
+                "world/follow/attitude",
+                [time()],
+                rerun::Points3D::update_fields()
+                    .with_labels(b.attitude.drain(..))
+                    .columns_of_unit_batches()?,
+            )?;
+            for (c, strut) in Corner::ALL.into_iter().zip(&mut b.struts) {
+                rec.send_columns(
+                    strut_path(c),
+                    [time()],
+                    rerun::LineStrips3D::update_fields()
+                        .with_strips(strut.drain(..))
+                        .columns_of_unit_batches()?,
+                )?;
+            }
             b.pose_times_s.clear();
         }
         Ok(())
