@@ -701,21 +701,6 @@ fn add_visual(entity: &mut SceneEntity, visual: &LinkVisual) {
 mod tests {
     use super::*;
 
-    fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
-        // v' = v + 2w (u × v) + 2 u × (u × v)
-        let u = [q[0], q[1], q[2]];
-        let cross = |a: [f64; 3], b: [f64; 3]| {
-            [
-                a[1] * b[2] - a[2] * b[1],
-                a[2] * b[0] - a[0] * b[2],
-                a[0] * b[1] - a[1] * b[0],
-            ]
-        };
-        let uv = cross(u, v);
-        let uuv = cross(u, uv);
-        [0, 1, 2].map(|i| v[i] + 2.0 * q[3] * uv[i] + 2.0 * uuv[i])
-    }
-
     #[test]
     fn arrow_rotation_takes_x_onto_the_force() {
         for d in [
@@ -725,7 +710,7 @@ mod tests {
             [-1.0, 0.0, 0.0],
             [0.6, -0.48, 0.64],
         ] {
-            let r = rotate(rotation_from_x(d), [1.0, 0.0, 0.0]);
+            let r = airride_record::scene::rotate(rotation_from_x(d), [1.0, 0.0, 0.0]);
             for i in 0..3 {
                 assert!((r[i] - d[i]).abs() < 1e-12, "{d:?} -> {r:?}");
             }

@@ -443,8 +443,8 @@ pub struct StrutMount {
     pub carrier_point_m: [f64; 3],
 }
 
-/// Rotates `v` by the unit quaternion `q` (x, y, z, w).
-fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+/// Rotates `v` by the unit quaternion `q` (x, y, z, w): `v + 2w (u × v) + 2 u × (u × v)`.
+pub fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
     let u = [q[0], q[1], q[2]];
     let cross = |a: [f64; 3], b: [f64; 3]| {
         [
