@@ -130,6 +130,15 @@ pub struct Combination {
 }
 
 impl Combination {
+    /// The sweep settings as the summary writes them: `key=value` joined by `;`.
+    pub fn settings_text(&self) -> String {
+        self.settings
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect::<Vec<_>>()
+            .join(";")
+    }
+
     /// A file-name-safe id: index, scenario stem, valves, settings.
     pub fn id(&self) -> String {
         let stem = self
@@ -258,12 +267,7 @@ fn run_one(
     out: &Path,
     recording: &Recording,
 ) -> Row {
-    let settings = c
-        .settings
-        .iter()
-        .map(|(k, v)| format!("{k}={v}"))
-        .collect::<Vec<_>>()
-        .join(";");
+    let settings = c.settings_text();
     let mut row = empty_row(c.index, c.id(), c.scenario.display().to_string(), settings);
     match simulate(c, base_overrides, out, recording) {
         Ok((model, summary, ix)) => fill(&mut row, &model, &summary, &ix),
@@ -529,12 +533,7 @@ pub fn identity(all: &[Combination], base_overrides: &[(String, String)]) -> Str
         text.push_str(&format!("set {k}={v}\n"));
     }
     for c in all {
-        let settings = c
-            .settings
-            .iter()
-            .map(|(k, v)| format!("{k}={v}"))
-            .collect::<Vec<_>>()
-            .join(";");
+        let settings = c.settings_text();
         text.push_str(&format!(
             "run {}\t{}\t{}\t{settings}\n",
             c.index,

@@ -325,6 +325,7 @@ impl Simulation {
         clock.lap(Stage::Sense);
         self.check(&struts, &tires)?;
         self.write_record(&inputs, &reports, &kicks, &struts, &tires, &torques);
+        self.check_limits()?;
         clock.lap(Stage::Record);
         Ok(&self.record)
     }
@@ -454,11 +455,11 @@ impl Simulation {
                 return Err(bad("tires", Some(c), "tire force [N]", f.length()));
             }
         }
-        self.check_limits()
+        Ok(())
     }
 
-    /// The physical sanity limits (`[limits]`): every value here is finite (checked first), so
-    /// a comparison that fails means the value is beyond its limit.
+    /// The physical sanity limits (`[limits]`), on the step's record: every value there is
+    /// finite (checked first), so a comparison that fails means the value is beyond its limit.
     fn check_limits(&self) -> Result<(), SimError> {
         let limits = &self.run.limits;
         let beyond =
@@ -472,12 +473,12 @@ impl Simulation {
                 field,
                 allow: allow.name(),
             };
-        let k = &self.kin;
+        let (k, r) = (&self.kin, &self.record);
         // Position: the car has left any road a scenario can describe.
         for (q, v) in [
-            ("CoG |x| [m]", k.cog.x),
-            ("CoG |y| [m]", k.cog.y),
-            ("CoG |z| [m]", k.cog.z),
+            ("CoG |x| [m]", r.position_m[0]),
+            ("CoG |y| [m]", r.position_m[1]),
+            ("CoG |z| [m]", r.position_m[2]),
         ] {
             if v.abs() > limits.max_position_m {
                 let (value, limit) = (v.abs(), limits.max_position_m);
@@ -492,13 +493,17 @@ impl Simulation {
             }
         }
         // Roll and pitch: past the tipping angle the car is rolling over.
-        let (roll, pitch, _) = k.roll_pitch_yaw();
         let deg = f64::to_degrees;
         for (q, v, limit, field) in [
-            ("|roll| [deg]", roll, limits.max_roll_rad, "max_roll_deg"),
+            (
+                "|roll| [deg]",
+                r.roll_rad,
+                limits.max_roll_rad,
+                "max_roll_deg",
+            ),
             (
                 "|pitch| [deg]",
-                pitch,
+                r.pitch_rad,
                 limits.max_pitch_rad,
                 "max_pitch_deg",
             ),
@@ -508,9 +513,8 @@ impl Simulation {
                 return Err(beyond(None, q, value, limit, field, LimitName::Rollover));
             }
         }
-        // Body acceleration over this step (what the record's ax, ay, az hold), gravity not
-        // included.
-        let accel = ((k.cog_velocity - self.cog_velocity_prev) / self.physics.dt_secs()).length();
+        // Body acceleration over this step, gravity not included.
+        let accel = (r.ax_mps2.powi(2) + r.ay_mps2.powi(2) + r.az_mps2.powi(2)).sqrt();
         if !(accel <= limits.max_body_accel_mps2) {
             let g = GRAVITY_MPS2;
             return Err(beyond(
@@ -524,13 +528,13 @@ impl Simulation {
         }
         // Wheel spin: the tire surface may run faster than the road only within the margin
         // (wheelspin at launch, a locked wheel is 0).
+        let (ratio, margin) = (limits.wheel_spin_speed_ratio, limits.wheel_spin_margin_mps);
+        if ratio.is_infinite() || margin.is_infinite() {
+            return Ok(()); // lifted (and ∞·0 would be NaN)
+        }
         for c in Corner::ALL {
             let kc = &k.corners[c];
             let surface = kc.wheel_spin_radps.abs() * self.rolling_radius_m[c];
-            let (ratio, margin) = (limits.wheel_spin_speed_ratio, limits.wheel_spin_margin_mps);
-            if ratio.is_infinite() || margin.is_infinite() {
-                break; // lifted (and ∞·0 would be NaN)
-            }
             let allowed = ratio * kc.wheel_centre_velocity.length() + margin;
             if !(surface <= allowed) {
                 return Err(beyond(
