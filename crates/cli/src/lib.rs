@@ -8,3 +8,11 @@ pub mod check;
 pub mod interrupt;
 pub mod outputs;
 pub mod runner;
+
+/// The allocator of every program built on this crate: the `airride` binary, its benches and
+/// its tests. jemalloc returns freed memory to shared size classes, so a run's resident set
+/// stays flat however long it runs; glibc's per-thread arenas grew by a quarter between a 100 s
+/// and a 1000 s recorded run under the recorders' threads (`benches/memory.rs`).
+#[cfg(not(target_env = "msvc"))]
+#[global_allocator]
+static ALLOCATOR: tikv_jemallocator::Jemalloc = tikv_jemallocator::Jemalloc;
