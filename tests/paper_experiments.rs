@@ -4,10 +4,10 @@
 mod support;
 
 use airride_sim::indexes::{self, RunIndexes};
-use airride_sim::{Corner, ValveMode};
+use airride_sim::{Corner, Registry};
 use support::*;
 
-fn run_mode(scenario: &str, mode: ValveMode) -> RunIndexes {
+fn run_mode(scenario: &str, mode: &str) -> RunIndexes {
     let model = load(&bundled(scenario), &[])
         .with_valves(mode)
         .expect("mode compiles");
@@ -24,17 +24,17 @@ fn every_controller_keeps_the_minimum_switching_interval_on_every_corner() {
         "mixed-brake-turn",
         "double-lane-change",
     ] {
-        for mode in ValveMode::ALL {
+        for mode in Registry::bundled().names() {
             let ix = run_mode(scenario, mode);
             for c in Corner::ALL {
                 if let Some(min) = ix.switches[c].min_interval_secs {
                     assert!(
                         min >= 0.1 - 1e-9,
                         "{scenario} {}: {c} switched {min:.4} s apart",
-                        mode.name()
+                        mode
                     );
                 }
-                if matches!(mode, ValveMode::Soft | ValveMode::Hard) {
+                if matches!(mode, "soft" | "hard") {
                     assert_eq!(
                         ix.switches[c].openings + ix.switches[c].closings,
                         0,
@@ -48,20 +48,20 @@ fn every_controller_keeps_the_minimum_switching_interval_on_every_corner() {
 
 #[test]
 fn chicane_multichamber_rolls_less_than_the_passive_hard_car() {
-    let hard = run_mode("paper-chicane", ValveMode::Hard)
+    let hard = run_mode("paper-chicane", "hard")
         .j_roll_rad
         .expect("held phases");
-    let soft = run_mode("paper-chicane", ValveMode::Soft)
+    let soft = run_mode("paper-chicane", "soft")
         .j_roll_rad
         .expect("held phases");
-    let basic = run_mode("paper-chicane", ValveMode::Basic)
+    let basic = run_mode("paper-chicane", "basic")
         .j_roll_rad
         .expect("held phases");
-    let paper = run_mode("paper-chicane", ValveMode::Paper)
+    let paper = run_mode("paper-chicane", "paper")
         .j_roll_rad
         .expect("held phases");
-    let hard_ix = run_mode("paper-chicane", ValveMode::Hard);
-    let multi = run_mode("paper-chicane", ValveMode::Multichamber);
+    let hard_ix = run_mode("paper-chicane", "hard");
+    let multi = run_mode("paper-chicane", "multichamber");
     let multi_roll = multi.j_roll_rad.expect("held phases");
     let normalized = multi.normalized_by(&hard_ix);
     assert!((normalized.j_roll.expect("ratio") - multi_roll / hard).abs() < 1e-12);
@@ -94,7 +94,7 @@ fn chicane_multichamber_rolls_less_than_the_passive_hard_car() {
 
 #[test]
 fn valve_logic_keeps_the_soft_ride_on_a_rough_road() {
-    let ride = |mode| {
+    let ride = |mode: &str| {
         let model = load(&bundled("rough-road"), &[("duration_secs", "8.0")])
             .with_valves(mode)
             .expect("mode");
@@ -103,11 +103,7 @@ fn valve_logic_keeps_the_soft_ride_on_a_rough_road() {
             .weighted_rms_az_mps2
             .expect("a_w")
     };
-    let (soft, hard, multi) = (
-        ride(ValveMode::Soft),
-        ride(ValveMode::Hard),
-        ride(ValveMode::Multichamber),
-    );
+    let (soft, hard, multi) = (ride("soft"), ride("hard"), ride("multichamber"));
     eprintln!("rough road Wk rms: soft {soft:.4}, hard {hard:.4}, multichamber {multi:.4} m/s²");
     // On a straight rough road there is no maneuver: the valves stay open and the car rides
     // like the soft one, clearly better than the hard one.
@@ -117,10 +113,10 @@ fn valve_logic_keeps_the_soft_ride_on_a_rough_road() {
 
 #[test]
 fn braking_hardening_pitches_less_and_kick_avoidance_bounds_the_kick() {
-    let soft = run_mode("paper-braking", ValveMode::Soft);
-    let hard = run_mode("paper-braking", ValveMode::Hard);
-    let basic = run_mode("paper-braking", ValveMode::Basic);
-    let multi = run_mode("paper-braking", ValveMode::Multichamber);
+    let soft = run_mode("paper-braking", "soft");
+    let hard = run_mode("paper-braking", "hard");
+    let basic = run_mode("paper-braking", "basic");
+    let multi = run_mode("paper-braking", "multichamber");
     let pitch = |ix: &RunIndexes| ix.j_pitch_rad.expect("a held brake");
     let jz = |ix: &RunIndexes| ix.j_z_mps2.expect("an opening or an input end");
     eprintln!(
@@ -163,7 +159,7 @@ fn braking_hardening_pitches_less_and_kick_avoidance_bounds_the_kick() {
         let dt = model.step_secs;
         indexes::compute(&run(model).expect("runs"), dt)
     };
-    let (basic_fast, multi_fast) = (fast(ValveMode::Basic), fast(ValveMode::Multichamber));
+    let (basic_fast, multi_fast) = (fast("basic"), fast("multichamber"));
     eprintln!(
         "fast release: largest kick basic {:.0} N, multichamber {:.0} N",
         basic_fast.max_kick_n, multi_fast.max_kick_n

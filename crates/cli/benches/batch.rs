@@ -6,7 +6,6 @@ use std::path::Path;
 use std::time::Instant;
 
 use airride_cli::batch::{Recording, combinations, run_all};
-use airride_sim::ValveMode;
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -14,7 +13,11 @@ fn main() {
         .iter()
         .map(|s| root.join("scenarios").join(format!("{s}.toml")))
         .collect();
-    let combos = combinations(&scenarios, &[ValveMode::Hard, ValveMode::Multichamber], &[]);
+    let combos = combinations(
+        &scenarios,
+        &["hard".to_owned(), "multichamber".to_owned()],
+        &[],
+    );
     assert_eq!(combos.len(), 8);
     let out = std::env::temp_dir().join("airride-batch-bench");
     let overrides = vec![("duration_secs".to_owned(), "4.0".to_owned())];

@@ -23,7 +23,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use airride_record::AtomicFile;
 use airride_sim::indexes::RunIndexes;
-use airride_sim::{Corner, RunModel, ValveMode};
+use airride_sim::{Corner, RunModel};
 
 use crate::outputs::{self, Input, Output};
 use crate::runner::{self, Outputs, RunError};
@@ -123,8 +123,8 @@ pub struct Combination {
     pub index: usize,
     /// The scenario file.
     pub scenario: PathBuf,
-    /// The valve mode, if the batch overrides the scenario's.
-    pub valves: Option<ValveMode>,
+    /// The valve strategy, if the batch overrides the scenario's.
+    pub valves: Option<String>,
     /// The sweep's key=value pairs for this run.
     pub settings: Vec<(String, String)>,
 }
@@ -146,9 +146,9 @@ impl Combination {
             .file_stem()
             .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned());
         let mut id = format!("{:04}-{stem}", self.index);
-        if let Some(v) = self.valves {
+        if let Some(v) = &self.valves {
             id.push('-');
-            id.push_str(v.name());
+            id.push_str(v);
         }
         for (k, v) in &self.settings {
             let key = k.rsplit('.').next().unwrap_or(k);
@@ -169,7 +169,7 @@ impl Combination {
 /// The whole combination list, in its fixed order.
 pub fn combinations(
     scenarios: &[PathBuf],
-    valves: &[ValveMode],
+    valves: &[String],
     sweeps: &[Sweep],
 ) -> Vec<Combination> {
     let mut settings: Vec<Vec<(String, String)>> = vec![Vec::new()];
@@ -185,19 +185,19 @@ pub fn combinations(
             })
             .collect();
     }
-    let modes: Vec<Option<ValveMode>> = if valves.is_empty() {
+    let modes: Vec<Option<String>> = if valves.is_empty() {
         vec![None]
     } else {
-        valves.iter().copied().map(Some).collect()
+        valves.iter().cloned().map(Some).collect()
     };
     let mut out = Vec::new();
     for scenario in scenarios {
-        for &mode in &modes {
+        for mode in &modes {
             for s in &settings {
                 out.push(Combination {
                     index: out.len(),
                     scenario: scenario.clone(),
-                    valves: mode,
+                    valves: mode.clone(),
                     settings: s.clone(),
                 });
             }
@@ -273,7 +273,7 @@ fn run_one(
         Ok((model, summary, ix)) => fill(&mut row, &model, &summary, &ix),
         Err(RunError::Interrupted(signal)) => mark_interrupted(&mut row, c, signal),
         Err(e) => {
-            row.valves = c.valves.map_or_else(String::new, |v| v.name().to_owned());
+            row.valves = c.valves.clone().unwrap_or_default();
             row.status = "error".into();
             row.error = e.to_string();
         }
@@ -283,7 +283,7 @@ fn run_one(
 
 /// The row of a run that a signal stopped or that never started.
 fn mark_interrupted(row: &mut Row, c: &Combination, signal: i32) {
-    row.valves = c.valves.map_or_else(String::new, |v| v.name().to_owned());
+    row.valves = c.valves.clone().unwrap_or_default();
     row.status = STATUS_INTERRUPTED.into();
     row.error = format!("interrupted by {}", crate::interrupt::name(signal));
 }
@@ -389,7 +389,7 @@ fn simulate(
     let mut overrides = base_overrides.to_vec();
     overrides.extend(c.settings.iter().cloned());
     let mut model = RunModel::load(&c.scenario, &overrides).map_err(RunError::Sim)?;
-    if let Some(v) = c.valves {
+    if let Some(v) = &c.valves {
         model = model.with_valves(v).map_err(RunError::Sim)?;
     }
     let model = Arc::new(model);
@@ -538,7 +538,7 @@ pub fn identity(all: &[Combination], base_overrides: &[(String, String)]) -> Str
             "run {}\t{}\t{}\t{settings}\n",
             c.index,
             c.scenario.display(),
-            c.valves.map_or("-", ValveMode::name),
+            c.valves.as_deref().unwrap_or("-"),
         ));
     }
     format!("fnv1a64:{:016x}", fnv1a64(text.as_bytes()))
@@ -698,7 +698,7 @@ fn summary_files(rows: &[Row], info: &BatchInfo) -> Result<Vec<(&'static str, St
 
 /// Writes `files` (name, text) into `out` and the `copies` (source, destination) beside them,
 /// all staged first and then moved into place together.
-fn write_files(
+pub(crate) fn write_files(
     out: &Path,
     files: &[(&str, String)],
     copies: Vec<(PathBuf, PathBuf)>,
@@ -963,7 +963,7 @@ mod tests {
         }];
         let all = combinations(
             &[PathBuf::from("scenarios/bump.toml")],
-            &[ValveMode::Basic],
+            &["basic".to_owned()],
             &sweeps,
         );
         let overrides: Vec<(String, String)> = overrides

@@ -8,6 +8,7 @@ pub mod check;
 pub mod interrupt;
 pub mod outputs;
 pub mod runner;
+pub mod suite;
 
 /// The allocator of every program built on this crate: the `airride` binary, its benches and
 /// its tests. jemalloc returns freed memory to shared size classes, so a run's resident set

@@ -6,8 +6,9 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use airride_cli::runner::{Outcome, Outputs, RunError};
+use airride_control::Registry;
 use airride_sim::indexes::RunIndexes;
-use airride_sim::{Corner, RunModel, RunSummary, SimError, ValveMode};
+use airride_sim::{Corner, RunModel, RunSummary, SimError};
 use clap::{Parser, Subcommand, ValueEnum};
 
 #[derive(Parser, Debug)]
@@ -36,9 +37,9 @@ enum Command {
     Run {
         /// The scenario file (TOML).
         scenario: PathBuf,
-        /// Override the scenario's valve mode.
-        #[arg(long, value_enum)]
-        valves: Option<Valves>,
+        /// Override the scenario's valve strategy (`airride strategies` lists them).
+        #[arg(long, value_name = "STRATEGY")]
+        valves: Option<String>,
         /// Write one CSV row per recorded step here (overrides the scenario's `output.csv`).
         #[arg(long)]
         csv: Option<PathBuf>,
@@ -80,9 +81,10 @@ enum Command {
         /// Scenario files.
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
-        /// Valve modes to run each scenario with (comma-separated); default: the scenario's own.
-        #[arg(long, value_enum, value_delimiter = ',')]
-        valves: Vec<Valves>,
+        /// Valve strategies to run each scenario with (comma-separated; `airride strategies`
+        /// lists them); default: the scenario's own.
+        #[arg(long, value_delimiter = ',', value_name = "STRATEGY,...")]
+        valves: Vec<String>,
         /// A parameter and its values, `KEY=V1,V2,...`; repeatable (every combination is run).
         #[arg(long = "sweep", value_name = "KEY=V1,V2,...")]
         sweeps: Vec<String>,
@@ -159,6 +161,39 @@ enum Command {
         #[arg(long, default_value = "scenarios")]
         scenarios: PathBuf,
     },
+    /// Run a maneuver suite with several valve strategies and compare them (tables, heatmaps).
+    #[command(
+        after_help = "Examples:\n  airride suite suites/handling.toml --out out/handling\n  \
+        airride suite suites/handling.toml --valves hard,basic,multichamber --jobs 2 --out out/h\n  \
+        airride suite holdout/holdout.toml --out out/holdout\n\n\
+        Writes OUT/summary.csv (every figure per scenario and strategy, and each normalized by hard\n\
+        and by basic), OUT/summary.json, OUT/summary.md and the heatmaps OUT/heatmap-roll.{png,svg}\n\
+        (peak roll / hard) and OUT/heatmap-comfort.{png,svg} (Wk rms / basic)."
+    )]
+    Suite {
+        /// The suite file (TOML).
+        suite: PathBuf,
+        /// Valve strategies (comma-separated); default: the suite's `valves`, else every one.
+        #[arg(long, value_delimiter = ',', value_name = "STRATEGY,...")]
+        valves: Vec<String>,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// List the valve strategies, their parameters (`[controller]` keys) and defaults.
+    #[command(
+        after_help = "Examples:\n  airride strategies\n  airride strategies --json\n\n\
+        A scenario picks one with `valves = \"NAME\"` (or `--valves NAME`) and sets its parameters\n\
+        in `[controller]` (or `--set controller.KEY=VALUE`); keys other strategies read are ignored."
+    )]
+    Strategies {
+        /// Print them as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Check vehicle and scenario files and print every problem found.
     #[command(after_help = "Example:\n  airride check vehicles/sedan.toml scenarios/*.toml")]
     Check {
@@ -166,20 +201,6 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum Valves {
-    /// Every valve open: the soft spring.
-    Soft,
-    /// Every valve closed: the hard spring.
-    Hard,
-    /// The basic hardening logic: close above T1, open below T2.
-    Basic,
-    /// The paper's multichamber logic as published.
-    Paper,
-    /// airride's multichamber logic (early inversion detection, stroke-timed re-close).
-    Multichamber,
 }
 
 /// A physical sanity limit `--allow` lifts.
@@ -215,16 +236,149 @@ fn with_allowed(mut overrides: Vec<String>, allow: &[Allow]) -> Vec<String> {
     overrides
 }
 
-impl From<Valves> for ValveMode {
-    fn from(v: Valves) -> Self {
-        match v {
-            Valves::Soft => ValveMode::Soft,
-            Valves::Hard => ValveMode::Hard,
-            Valves::Basic => ValveMode::Basic,
-            Valves::Paper => ValveMode::Paper,
-            Valves::Multichamber => ValveMode::Multichamber,
+/// `airride suite`.
+fn run_suite(
+    path: &std::path::Path,
+    valves: Vec<String>,
+    jobs: Option<usize>,
+    out: &std::path::Path,
+) -> ExitCode {
+    use airride_cli::suite::{self, Suite};
+    let registry = Arc::new(Registry::bundled());
+    let suite = match Suite::load(path) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let strategies = if !valves.is_empty() {
+        valves
+    } else if !suite.valves.is_empty() {
+        suite.valves.clone()
+    } else {
+        registry.names().into_iter().map(str::to_owned).collect()
+    };
+    if let Some(e) = unknown_strategy(&registry, &strategies) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    // Every scenario compiles with every strategy before the first run.
+    for (scenario, _) in &suite.scenarios {
+        let checked = RunModel::load_in(scenario, &[], Arc::clone(&registry)).and_then(|m| {
+            strategies
+                .iter()
+                .try_for_each(|s| m.with_valves(s).map(drop))
+        });
+        if let Err(e) = checked {
+            eprintln!("error: {e} (in suite {})", path.display());
+            return ExitCode::from(2);
         }
     }
+    let jobs = jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
+        .max(1);
+    let total = (suite.scenarios.len() * strategies.len()) as u64;
+    let bar = progress_bar(
+        total,
+        true,
+        "{bar:40} {pos}/{len} runs ({elapsed}, {eta} left)",
+    );
+    let started = Instant::now();
+    let rows = suite::run(&suite, &strategies, &registry, jobs, &|done, _| {
+        bar.set_position(done as u64)
+    });
+    bar.finish_and_clear();
+    if let Some(signal) = airride_cli::interrupt::requested() {
+        eprintln!("interrupted: no summary written");
+        return ExitCode::from(128 + signal as u8);
+    }
+    match suite::write(out, &suite, &strategies, &rows) {
+        Ok(files) => {
+            print!("{}", suite::to_markdown(&suite, &rows));
+            for f in files {
+                println!("wrote {}", f.display());
+            }
+            eprintln!(
+                "{} runs in {:.1} s on {jobs} threads",
+                rows.len(),
+                started.elapsed().as_secs_f64()
+            );
+            if rows.iter().all(|r| r.status == "ok") {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// `airride strategies`: every registered strategy with its parameters.
+fn strategies(registry: &Registry, json: bool) -> ExitCode {
+    use airride_control::ParamValue;
+    if json {
+        let list: Vec<serde_json::Value> = registry
+            .infos()
+            .map(|i| {
+                let params: Vec<serde_json::Value> = i
+                    .params
+                    .iter()
+                    .map(|p| {
+                        let default = match p.default {
+                            ParamValue::Number(x) => serde_json::json!(x),
+                            ParamValue::Flag(b) => serde_json::json!(b),
+                        };
+                        serde_json::json!({"key": p.key, "default": default, "unit": p.unit, "doc": p.doc})
+                    })
+                    .collect();
+                serde_json::json!({"name": i.name, "summary": i.summary, "params": params})
+            })
+            .collect();
+        return print_text(&format!("{}\n", serde_json::Value::Array(list)));
+    }
+    let mut text = String::new();
+    for info in registry.infos() {
+        text.push_str(&format!("{}: {}\n", info.name, info.summary));
+        for p in &info.params {
+            let unit = if p.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {}", p.unit)
+            };
+            text.push_str(&format!(
+                "    {:<30} {:>8}{unit:<6} {}\n",
+                p.key,
+                p.default.to_string(),
+                p.doc
+            ));
+        }
+    }
+    print_text(&text)
+}
+
+/// Writes `text` to stdout; a reader that went away (`| head`) is not an error.
+fn print_text(text: &str) -> ExitCode {
+    use std::io::Write;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: cannot write to stdout: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// The first of `names` that is not a registered strategy, as an error listing those that are.
+fn unknown_strategy(registry: &Registry, names: &[String]) -> Option<String> {
+    names
+        .iter()
+        .find(|n| registry.get(n).is_none())
+        .map(|n| format!("--valves: {}", registry.unknown(n)))
 }
 
 /// Exit codes: 0 success, 1 the run failed (diverged, output not written), 2 bad input,
@@ -238,6 +392,7 @@ fn main() -> ExitCode {
             | Command::Batch { .. }
             | Command::Compare { .. }
             | Command::Report { .. }
+            | Command::Suite { .. }
     ) {
         if let Err(e) = airride_cli::interrupt::install() {
             eprintln!("error: cannot install the signal handlers: {e}");
@@ -311,6 +466,13 @@ fn main() -> ExitCode {
             },
         }),
         Command::Merge { dirs, out } => merge(dirs, out),
+        Command::Suite {
+            suite,
+            valves,
+            jobs,
+            out,
+        } => run_suite(&suite, valves, jobs, &out),
+        Command::Strategies { json } => strategies(&Registry::bundled(), json),
         Command::Check { files } => check(files),
         Command::Compare {
             scenario,
@@ -334,7 +496,7 @@ fn parse_overrides(raw: &[String]) -> Result<Vec<(String, String)>, String> {
 
 fn run(
     scenario: PathBuf,
-    valves: Option<Valves>,
+    valves: Option<String>,
     mut outputs: Outputs,
     overrides: Vec<String>,
     json: bool,
@@ -357,7 +519,11 @@ fn run(
         }
     };
     if let Some(v) = valves {
-        model = match model.with_valves(v.into()) {
+        if let Some(e) = unknown_strategy(&model.registry, std::slice::from_ref(&v)) {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+        model = match model.with_valves(&v) {
             Ok(m) => m,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -542,7 +708,7 @@ fn print_summary(model: &RunModel, s: &RunSummary, wall_secs: f64, written: &[Pa
 /// `airride batch`'s arguments.
 struct BatchRequest {
     scenarios: Vec<PathBuf>,
-    valves: Vec<Valves>,
+    valves: Vec<String>,
     sweeps: Vec<String>,
     overrides: Vec<String>,
     jobs: Option<usize>,
@@ -579,8 +745,11 @@ fn batch(request: BatchRequest) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let modes: Vec<ValveMode> = valves.into_iter().map(ValveMode::from).collect();
-    let all = batch::combinations(&scenarios, &modes, &sweeps);
+    if let Some(e) = unknown_strategy(&Registry::bundled(), &valves) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    let all = batch::combinations(&scenarios, &valves, &sweeps);
     let combos = batch::shard(all.clone(), shard);
     // Every output of every run, checked before the first run starts.
     if let Err(e) = batch::check_outputs(&combos, &overrides, &out, &recording) {
@@ -686,12 +855,9 @@ fn compare(scenario: PathBuf, out: PathBuf, overrides: Vec<String>) -> ExitCode 
             return ExitCode::from(2);
         }
     };
-    for mode in ValveMode::ALL {
+    for mode in model.registry.names() {
         if let Err(e) = model.with_valves(mode) {
-            eprintln!(
-                "error: {e} (compare runs every valve mode; this is --valves {})",
-                mode.name()
-            );
+            eprintln!("error: {e} (compare runs every valve strategy; this is --valves {mode})");
             return ExitCode::from(2);
         }
     }
@@ -715,7 +881,9 @@ fn report(out: PathBuf, scenarios: PathBuf) -> ExitCode {
     for name in ["paper-braking.toml", "paper-chicane.toml"] {
         let path = scenarios.join(name);
         let checked = RunModel::load(&path, &[]).and_then(|model| {
-            ValveMode::ALL
+            model
+                .registry
+                .names()
                 .into_iter()
                 .try_for_each(|mode| model.with_valves(mode).map(drop))
         });

@@ -10,11 +10,11 @@ use crate::estimate::DEFAULT_FAST_CUTOFF_HZ;
 pub struct BasicParams {
     /// T1, the closing threshold on |F_fast| \[N\]. Default 300 N (paper: ≈ 1 m/s² lateral,
     /// 2 m/s² longitudinal on its car).
-    pub close_threshold_n: f64,
+    pub t1_n: f64,
     /// T2, the opening threshold on |F_fast| \[N\], < T1. Default 150 N (proposal): the 2:1
     /// band is several times the estimate noise; a larger T2 gives a smaller kick but more
     /// toggling. Useful range 100–200 N.
-    pub open_threshold_n: f64,
+    pub t2_n: f64,
     /// Cut-off of the fast estimate \[Hz\]. Default 4 Hz (proposal).
     pub fast_cutoff_hz: f64,
     /// t_min, the minimum time between two valve changes \[s\], both ways. Default 0.1 s
@@ -32,8 +32,8 @@ impl BasicParams {
     /// The paper's logic with the reconstructed defaults: T1 300 N, T2 150 N, 4 Hz, 100 ms.
     pub const fn paper() -> Self {
         Self {
-            close_threshold_n: 300.0,
-            open_threshold_n: 150.0,
+            t1_n: 300.0,
+            t2_n: 150.0,
             fast_cutoff_hz: DEFAULT_FAST_CUTOFF_HZ,
             min_switch_interval_secs: 0.1,
         }
@@ -42,7 +42,7 @@ impl BasicParams {
     /// Checks every field; the error names the first that breaks its rule. The Nyquist rule
     /// on the cut-off needs the step and is checked by the controller.
     pub fn validate(&self) -> Result<(), ControlError> {
-        check_thresholds(self.close_threshold_n, self.open_threshold_n)?;
+        check_thresholds(self.t1_n, self.t2_n)?;
         positive("fast_cutoff_hz", self.fast_cutoff_hz)?;
         positive("min_switch_interval_secs", self.min_switch_interval_secs)
     }
@@ -50,15 +50,15 @@ impl BasicParams {
 
 /// T1 finite and > 0, T2 finite, > 0 and < T1.
 pub(crate) fn check_thresholds(close_n: f64, open_n: f64) -> Result<(), ControlError> {
-    positive("close_threshold_n", close_n)?;
-    positive("open_threshold_n", open_n)?;
+    positive("t1_n", close_n)?;
+    positive("t2_n", open_n)?;
     if open_n < close_n {
         Ok(())
     } else {
         Err(ControlError::parameter(
-            "open_threshold_n",
+            "t2_n",
             open_n,
-            format!("must be < close_threshold_n = {close_n} (T2 < T1)"),
+            format!("must be < t1_n = {close_n} (T2 < T1)"),
         ))
     }
 }
@@ -70,11 +70,11 @@ pub(crate) fn step(p: &BasicParams, c: &mut CornerState, s: &CornerSignals) -> O
         return None;
     }
     match c.mode {
-        CornerMode::Soft if load > p.close_threshold_n => {
+        CornerMode::Soft if load > p.t1_n => {
             c.close(s.time_s, s.stroke_m, s.fast_n);
             Some(ValveEvent::Closed(CloseReason::LoadAboveThreshold))
         }
-        CornerMode::Hard if load < p.open_threshold_n => {
+        CornerMode::Hard if load < p.t2_n => {
             c.open(s.time_s, CornerMode::Soft);
             Some(ValveEvent::Opened(OpenReason::LoadBelowThreshold))
         }
@@ -130,12 +130,12 @@ mod tests {
     fn validation_names_the_rule() {
         let mut p = BasicParams::paper();
         assert!(p.validate().is_ok());
-        p.open_threshold_n = 300.0;
+        p.t2_n = 300.0;
         match p.validate() {
             Err(ControlError::Parameter {
                 parameter, rule, ..
             }) => {
-                assert_eq!(parameter, "open_threshold_n");
+                assert_eq!(parameter, "t2_n");
                 assert!(rule.contains("T2 < T1"), "{rule}");
             }
             other => panic!("{other:?}"),

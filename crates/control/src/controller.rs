@@ -244,3 +244,30 @@ impl ValveController {
         }))
     }
 }
+
+/// The bundled strategies (`soft`, `hard`, `basic`, `paper`, `multichamber`) are this
+/// controller with their policy.
+impl crate::strategy::Strategy for ValveController {
+    type State = ControllerState;
+
+    fn initial_state(&self) -> ControllerState {
+        ValveController::initial_state(self)
+    }
+
+    fn valve_open(&self, state: &ControllerState) -> [bool; 4] {
+        state.valve_open()
+    }
+
+    fn check_step(&self, dt_secs: f64) -> Result<(), ControlError> {
+        self.validate_for_dt(dt_secs)
+    }
+
+    fn decide(
+        &self,
+        state: &mut ControllerState,
+        inputs: &EcuInputs,
+        dt_secs: f64,
+    ) -> Result<[CornerReport; 4], ControlError> {
+        self.update(state, inputs, dt_secs)
+    }
+}

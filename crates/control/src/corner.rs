@@ -73,6 +73,8 @@ pub enum OpenReason {
     EarlyInversion,
     /// The steering-wheel rate lead signal (proposal; see `MultichamberParams`).
     SteeringLead,
+    /// A strategy's own rule (strategies outside this crate; see [`CornerReport::commanded`]).
+    Strategy,
 }
 
 impl OpenReason {
@@ -85,6 +87,7 @@ impl OpenReason {
             OpenReason::Inversion => "inversion",
             OpenReason::EarlyInversion => "early_inversion",
             OpenReason::SteeringLead => "steering_lead",
+            OpenReason::Strategy => "strategy",
         }
     }
 }
@@ -99,6 +102,8 @@ pub enum CloseReason {
     /// Rule #1 closing right after a stroke-timed INV_OPEN found the stroke had already
     /// crossed to the new side: the re-close came late.
     LateReclose,
+    /// A strategy's own rule (strategies outside this crate; see [`CornerReport::commanded`]).
+    Strategy,
 }
 
 impl CloseReason {
@@ -108,6 +113,7 @@ impl CloseReason {
             CloseReason::LoadAboveThreshold => "load_above_threshold",
             CloseReason::InversionReclose => "inversion_reclose",
             CloseReason::LateReclose => "late_reclose",
+            CloseReason::Strategy => "strategy",
         }
     }
 }
@@ -132,11 +138,13 @@ impl ValveEvent {
                 OpenReason::Inversion => "open:inversion",
                 OpenReason::EarlyInversion => "open:early_inversion",
                 OpenReason::SteeringLead => "open:steering_lead",
+                OpenReason::Strategy => "open:strategy",
             },
             ValveEvent::Closed(r) => match r {
                 CloseReason::LoadAboveThreshold => "close:load_above_threshold",
                 CloseReason::InversionReclose => "close:inversion_reclose",
                 CloseReason::LateReclose => "close:late_reclose",
+                CloseReason::Strategy => "close:strategy",
             },
         }
     }
@@ -298,6 +306,34 @@ pub struct CornerReport {
     pub last_switch_s: Option<f64>,
     /// The valve change made in this step, if any.
     pub event: Option<ValveEvent>,
+}
+
+impl CornerReport {
+    /// The report of a strategy that only commands the valve: `open` now, `was_open` before
+    /// this step. The mode is SOFT or HARD, a change is reported with reason
+    /// [`OpenReason::Strategy`] or [`CloseReason::Strategy`] (and `last_switch_s` is `time_s`
+    /// then, else `None`), and the load-transfer fields are NaN (not estimated).
+    pub fn commanded(open: bool, was_open: bool, time_s: f64) -> Self {
+        let event = match (was_open, open) {
+            (false, true) => Some(ValveEvent::Opened(OpenReason::Strategy)),
+            (true, false) => Some(ValveEvent::Closed(CloseReason::Strategy)),
+            _ => None,
+        };
+        Self {
+            load_transfer_fast_n: f64::NAN,
+            load_transfer_slow_n: f64::NAN,
+            load_transfer_rate_n_per_s: f64::NAN,
+            state: if open {
+                CornerMode::Soft
+            } else {
+                CornerMode::Hard
+            },
+            valve_open: open,
+            closing_stroke_m: None,
+            last_switch_s: event.map(|_| time_s),
+            event,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -2,20 +2,58 @@ use thiserror::Error;
 
 /// Why a controller could not be built or could not take a step.
 ///
-/// Every variant names the quantity at fault as it is spelled in this crate's structs, so a
-/// caller can point the user at the field to fix.
+/// Every parameter variant names the parameter by its `[controller]` key, which is also its
+/// field name in this crate's parameter structs, so a caller can point the user at the field
+/// to fix.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ControlError {
     /// A parameter of the geometry or of a controller broke a rule.
     #[error("controller parameter `{parameter}` = {value} {rule}")]
     Parameter {
-        /// The field name, e.g. `open_threshold_n` or `geometry.track_m`.
+        /// The `[controller]` key, e.g. `t2_n`, or `geometry.track_m` for the ECU's geometry.
         parameter: &'static str,
         /// The offending value.
         value: f64,
-        /// The rule, phrased to follow the value: "must be < close_threshold_n = 300".
+        /// The rule, phrased to follow the value: "must be < t1_n = 300".
         rule: String,
     },
+    /// A parameter set to a value of the wrong type.
+    #[error("controller parameter `{parameter}` = {found} must be {expected}")]
+    ParameterType {
+        /// The `[controller]` key.
+        parameter: &'static str,
+        /// "a number" or "true or false".
+        expected: &'static str,
+        /// The value given.
+        found: String,
+    },
+    /// A `[controller]` key that no registered strategy reads.
+    #[error("`{parameter}` is not a parameter of any valve strategy (they are: {known})")]
+    UnknownParameter {
+        /// The key.
+        parameter: String,
+        /// Every key some strategy reads.
+        known: String,
+    },
+    /// A strategy name that is not registered.
+    #[error("no valve strategy is called `{name}` (there are: {known})")]
+    UnknownStrategy {
+        /// The name asked for.
+        name: String,
+        /// The registered names.
+        known: String,
+    },
+    /// A strategy that cannot be registered under its name.
+    #[error("valve strategy `{name}` {rule}")]
+    StrategyName {
+        /// The name.
+        name: String,
+        /// What is wrong with it.
+        rule: &'static str,
+    },
+    /// A strategy was handed the state of another strategy.
+    #[error("a valve strategy was given the state of another strategy")]
+    ForeignState,
     /// The step length is not a finite number > 0.
     #[error("controller step dt_secs = {dt_secs} must be a finite number > 0")]
     StepLength {

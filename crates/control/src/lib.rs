@@ -3,6 +3,16 @@
 //! (sections IV–V), reconstructed as state machines (documented in `docs/model/controllers.md`),
 //! with a few refinements of ours clearly marked as proposals.
 //!
+//! # Strategies
+//!
+//! A valve strategy is anything that implements [`Strategy`]: each step it gets what the ECU
+//! measures and returns four valve commands with a report per corner; its memory is its own
+//! type, kept by the simulation. [`Registry`] finds strategies by name and builds them from a
+//! scenario's `[controller]` table ([`Params`]); [`Registry::bundled`] holds airride's own,
+//! `soft`, `hard`, `basic`, `paper` and `multichamber`, and a user's crate registers more
+//! ([`StrategyFactory`]). The bundled ones are one [`ValveController`] with a policy
+//! ([`ControllerKind`]) each; nothing outside this crate tells them apart from any other.
+//!
 //! One [`ValveController`] drives the four corners (FL, FR, RL, RR, the order of every array
 //! here) with the same policy, each corner on its own (the paper's decentralised approach).
 //! It is called once per vehicle step with the step length as an argument (1 ms by default;
@@ -132,6 +142,7 @@
 //! This crate knows nothing of the simulator, of files or of logging.
 
 mod basic;
+mod bundled;
 mod controller;
 mod corner;
 mod error;
@@ -139,6 +150,7 @@ mod estimate;
 mod filter;
 mod geometry;
 mod multichamber;
+mod strategy;
 
 pub use basic::BasicParams;
 pub use controller::{ControllerKind, ControllerState, EcuInputs, ValveController};
@@ -153,3 +165,7 @@ pub use estimate::{
 pub use filter::{LowPass, smoothing_factor};
 pub use geometry::{Corner, EcuGeometry};
 pub use multichamber::MultichamberParams;
+pub use strategy::{
+    DynStrategy, ParamSpec, ParamValue, Params, Registry, Strategy, StrategyFactory, StrategyInfo,
+    StrategyState,
+};

@@ -68,14 +68,14 @@ use crate::estimate::{DEFAULT_FAST_CUTOFF_HZ, DEFAULT_SLOW_CUTOFF_HZ, check_cuto
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MultichamberParams {
     /// T1, the closing threshold on |F_fast| \[N\]. Default 300 N (paper).
-    pub close_threshold_n: f64,
+    pub t1_n: f64,
     /// T2, the threshold on |F_fast| below which the opening is prepared \[N\], < T1. Default
-    /// 150 N (proposal; see [`crate::BasicParams::open_threshold_n`]).
-    pub open_threshold_n: f64,
+    /// 150 N (proposal; see [`crate::BasicParams::t2_n`]).
+    pub t2_n: f64,
     /// T3, the minimum |F_fast| of an inversion \[N\]. Default 300 N (proposal, = T1: an
     /// inversion matters only if the new manoeuvre would itself ask for HARD). Raise to
     /// 400–500 N against false triggers on small oscillations.
-    pub inversion_threshold_n: f64,
+    pub t3_n: f64,
     /// Cut-off of F_fast \[Hz\]. Default 4 Hz (proposal).
     pub fast_cutoff_hz: f64,
     /// Cut-off of F_slow \[Hz\], < the fast one. Default 0.4 Hz (proposal).
@@ -89,7 +89,7 @@ pub struct MultichamberParams {
     pub kick_tolerance_m: f64,
     /// T_backup, the longest wait in WAIT_OPEN for a kick-free stroke \[s\]. Default 0.5 s
     /// (proposal: about one period of the ~2 Hz closed-valve corner mode). Range 0.3–1 s.
-    pub backup_open_secs: f64,
+    pub backup_secs: f64,
     /// Kick-force avoidance (paper, cycle (i)). Default on.
     pub kick_avoidance: bool,
     /// Manoeuvre-inversion management (paper, cycle (ii)). Default on.
@@ -139,14 +139,14 @@ impl MultichamberParams {
     /// both features on, every refinement off.
     pub const fn paper() -> Self {
         Self {
-            close_threshold_n: 300.0,
-            open_threshold_n: 150.0,
-            inversion_threshold_n: 300.0,
+            t1_n: 300.0,
+            t2_n: 150.0,
+            t3_n: 300.0,
             fast_cutoff_hz: DEFAULT_FAST_CUTOFF_HZ,
             slow_cutoff_hz: DEFAULT_SLOW_CUTOFF_HZ,
             min_switch_interval_secs: 0.1,
             kick_tolerance_m: 0.002,
-            backup_open_secs: 0.5,
+            backup_secs: 0.5,
             kick_avoidance: true,
             inversion_management: true,
             early_inversion: false,
@@ -171,15 +171,32 @@ impl MultichamberParams {
         p
     }
 
+    /// airride's multichamber logic, the `multichamber` strategy: [`Self::improved`] plus the
+    /// steering lead (2 rad/s, 3° past the centre) and the committed re-close. On the car the
+    /// load estimate lags the steering by ~0.3 s and the stroke follows the load, so an
+    /// inversion detected from the load comes when the stroke has already crossed: re-closing
+    /// there traps the wrong air (worse than hard). The lead opens while the stroke is still on
+    /// the side being left, and the committed re-close closes there, referenced to the new
+    /// side.
+    pub fn airride() -> Self {
+        Self {
+            steering_lead: true,
+            steering_lead_min_rate_radps: 2.0,
+            steering_lead_min_angle_rad: 3f64.to_radians(),
+            lead_reclose: true,
+            ..Self::improved()
+        }
+    }
+
     /// Checks every field, switched on or not; the error names the first that breaks its
     /// rule. The Nyquist rule on the cut-offs needs the step and is checked by the controller.
     pub fn validate(&self) -> Result<(), ControlError> {
-        check_thresholds(self.close_threshold_n, self.open_threshold_n)?;
-        positive("inversion_threshold_n", self.inversion_threshold_n)?;
+        check_thresholds(self.t1_n, self.t2_n)?;
+        positive("t3_n", self.t3_n)?;
         check_cutoffs(self.fast_cutoff_hz, self.slow_cutoff_hz)?;
         positive("min_switch_interval_secs", self.min_switch_interval_secs)?;
         non_negative("kick_tolerance_m", self.kick_tolerance_m)?;
-        positive("backup_open_secs", self.backup_open_secs)?;
+        positive("backup_secs", self.backup_secs)?;
         positive("inversion_horizon_secs", self.inversion_horizon_secs)?;
         positive(
             "inversion_min_rate_n_per_s",
@@ -190,9 +207,10 @@ impl MultichamberParams {
             "steering_lead_min_rate_radps",
             self.steering_lead_min_rate_radps,
         )?;
+        // Named and valued as in `[controller]`, in degrees.
         non_negative(
-            "steering_lead_min_angle_rad",
-            self.steering_lead_min_angle_rad,
+            "steering_lead_min_angle_deg",
+            self.steering_lead_min_angle_rad.to_degrees(),
         )
     }
 
@@ -233,7 +251,7 @@ pub(crate) fn step(
     let closing_sign = c.closing.map(|k| k.sign);
 
     // Signals (`docs/model/controllers.md`, section "Signals, each step after the filters").
-    let inv_raw = agreement < 0.0 && load > p.inversion_threshold_n;
+    let inv_raw = agreement < 0.0 && load > p.t3_n;
     let inv_evt = inv_raw && c.inversion_armed && closing_sign.is_some_and(|sc| sign_of(f) != sc);
     if agreement > 0.0 {
         c.inversion_armed = true;
@@ -248,7 +266,7 @@ pub(crate) fn step(
     match c.mode {
         CornerMode::Soft => {
             // #1
-            if load > p.close_threshold_n && dwell_ok {
+            if load > p.t1_n && dwell_ok {
                 close(p, c, s, agreement < 0.0);
                 let reason = if late {
                     CloseReason::LateReclose
@@ -296,8 +314,8 @@ pub(crate) fn step(
             // its way to the predicted side, |F| < T2 is not the end of a manoeuvre (#3 waits),
             // until the load passes T1 on that side or the backup time passes without it.
             if let Some(since) = c.committed_since_s {
-                let arrived = k.sign * f > p.close_threshold_n;
-                let expired = t - since >= p.backup_open_secs - TIME_SLACK_SECS;
+                let arrived = k.sign * f > p.t1_n;
+                let expired = t - since >= p.backup_secs - TIME_SLACK_SECS;
                 if arrived || expired {
                     c.committed_since_s = None;
                 } else if c.mode == CornerMode::Hard {
@@ -307,11 +325,11 @@ pub(crate) fn step(
             if c.mode == CornerMode::Hard {
                 if !p.kick_avoidance {
                     // #3 + #6 without the wait: the basic opening.
-                    if load < p.open_threshold_n && dwell_ok {
+                    if load < p.t2_n && dwell_ok {
                         c.open(t, CornerMode::Soft);
                         return Some(ValveEvent::Opened(OpenReason::LoadBelowThreshold));
                     }
-                } else if load < p.open_threshold_n {
+                } else if load < p.t2_n {
                     // #3
                     c.mode = CornerMode::WaitOpen;
                     c.wait_since_s = Some(t);
@@ -319,7 +337,7 @@ pub(crate) fn step(
                 return None;
             }
             // #5
-            if load > p.close_threshold_n && sign_of(f) == k.sign {
+            if load > p.t1_n && sign_of(f) == k.sign {
                 c.mode = CornerMode::Hard;
                 return None;
             }
@@ -327,7 +345,7 @@ pub(crate) fn step(
             let kick_ok = !p.kick_avoidance || k.kick_free(s.stroke_m, p.kick_tolerance_m);
             let backup = c
                 .wait_since_s
-                .is_none_or(|t_w| t - t_w >= p.backup_open_secs - TIME_SLACK_SECS);
+                .is_none_or(|t_w| t - t_w >= p.backup_secs - TIME_SLACK_SECS);
             if dwell_ok && (kick_ok || backup) {
                 c.open(t, CornerMode::Soft);
                 let reason = if kick_ok {
@@ -357,14 +375,14 @@ pub(crate) fn step(
             }
             if !p.stroke_timed_reclose {
                 // #7, #8
-                if load > p.close_threshold_n {
+                if load > p.t1_n {
                     close(p, c, s, agreement < 0.0);
                     return Some(ValveEvent::Closed(CloseReason::InversionReclose));
                 }
                 c.mode = CornerMode::Soft;
                 return None;
             }
-            let new_side = load > p.close_threshold_n && sign_of(f) == -old_sign;
+            let new_side = load > p.t1_n && sign_of(f) == -old_sign;
             let stroke_on_old_side = old_sign * s.stroke_m > 0.0;
             match (new_side, stroke_on_old_side) {
                 // 7s
@@ -588,10 +606,10 @@ mod tests {
         assert!(MultichamberParams::improved().validate().is_ok());
         type Breaks = fn(&mut MultichamberParams);
         let cases: [(Breaks, &str); 6] = [
-            (|p| p.open_threshold_n = 400.0, "open_threshold_n"),
-            (|p| p.inversion_threshold_n = 0.0, "inversion_threshold_n"),
+            (|p| p.t2_n = 400.0, "t2_n"),
+            (|p| p.t3_n = 0.0, "t3_n"),
             (|p| p.slow_cutoff_hz = 5.0, "slow_cutoff_hz"),
-            (|p| p.backup_open_secs = -1.0, "backup_open_secs"),
+            (|p| p.backup_secs = -1.0, "backup_secs"),
             (|p| p.kick_tolerance_m = f64::NAN, "kick_tolerance_m"),
             (|p| p.inversion_horizon_secs = 0.0, "inversion_horizon_secs"),
         ];

@@ -362,12 +362,12 @@ fn bad_steps_and_inputs_are_errors_and_leave_the_state_alone() {
     assert!(ctrl.validate_for_dt(2e-3).is_ok());
 
     let mut p = MultichamberParams::paper();
-    p.open_threshold_n = 300.0;
+    p.t2_n = 300.0;
     let err = airride_control::ValveController::new(GEOMETRY, ControllerKind::Multichamber(p))
         .unwrap_err();
     assert_eq!(
         err.to_string(),
-        "controller parameter `open_threshold_n` = 300 must be < close_threshold_n = 300 (T2 < T1)"
+        "controller parameter `t2_n` = 300 must be < t1_n = 300 (T2 < T1)"
     );
     let mut g = GEOMETRY;
     g.wheelbase_m = -3.3;

@@ -77,8 +77,8 @@ fn controller_kind() -> impl Strategy<Value = ControllerKind> {
     let basic = (t_min.clone(), thresholds.clone(), 1.0..10.0_f64).prop_map(
         |(t_min, (t1, ratio), fast)| {
             ControllerKind::Basic(BasicParams {
-                close_threshold_n: t1,
-                open_threshold_n: ratio * t1,
+                t1_n: t1,
+                t2_n: ratio * t1,
                 fast_cutoff_hz: fast,
                 min_switch_interval_secs: t_min,
             })
@@ -101,12 +101,12 @@ fn controller_kind() -> impl Strategy<Value = ControllerKind> {
         .prop_map(
             |(base, t_min, (t1, ratio), t3, tol, backup, flags, randomize_flags)| {
                 let mut p = MultichamberParams {
-                    close_threshold_n: t1,
-                    open_threshold_n: ratio * t1,
-                    inversion_threshold_n: t3,
+                    t1_n: t1,
+                    t2_n: ratio * t1,
+                    t3_n: t3,
                     min_switch_interval_secs: t_min,
                     kick_tolerance_m: tol,
-                    backup_open_secs: backup,
+                    backup_secs: backup,
                     ..base
                 };
                 if randomize_flags {

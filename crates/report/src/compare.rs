@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use airride_sim::indexes::{NormalizedIndexes, RunIndexes};
-use airride_sim::{Corner, ValveMode};
+use airride_sim::{Corner, Registry};
 
 use crate::plot::{self, Bars, Line, Panel, Stack};
 use crate::{ReportError, create_dir, mode_color, run_modes, write_text};
@@ -12,8 +12,8 @@ use crate::{ReportError, create_dir, mode_color, run_modes, write_text};
 /// One valve mode's indexes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompareRow {
-    /// The valve mode.
-    pub mode: ValveMode,
+    /// The valve strategy's name.
+    pub mode: String,
     /// The indexes of the run.
     pub indexes: RunIndexes,
     /// The indexes divided by the passive-hard car's.
@@ -97,7 +97,7 @@ impl Comparison {
         let header = |s: &mut String| {
             s.push_str("| index |");
             for r in &self.rows {
-                let _ = write!(s, " {} |", r.mode.name());
+                let _ = write!(s, " {} |", r.mode.as_str());
             }
             s.push_str("\n|---|");
             for _ in &self.rows {
@@ -149,7 +149,7 @@ impl Comparison {
         }
         s.push('\n');
         for r in &self.rows {
-            s.push_str(r.mode.name());
+            s.push_str(r.mode.as_str());
             for (_, _, _, abs, _) in INDEXES {
                 let _ = write!(
                     s,
@@ -183,10 +183,10 @@ pub fn compare(
     overrides: &[(String, String)],
     out: &Path,
 ) -> Result<CompareOutput, ReportError> {
-    let runs = run_modes(scenario, overrides, &ValveMode::ALL)?;
+    let runs = run_modes(scenario, overrides, &Registry::bundled().names())?;
     let hard = runs
         .iter()
-        .find(|r| r.mode == ValveMode::Hard)
+        .find(|r| r.mode == "hard")
         .map(|r| r.indexes.clone())
         .unwrap_or_default();
     let name = runs
@@ -197,7 +197,7 @@ pub fn compare(
         rows: runs
             .iter()
             .map(|r| CompareRow {
-                mode: r.mode,
+                mode: r.mode.clone(),
                 indexes: r.indexes.clone(),
                 normalized: r.indexes.normalized_by(&hard),
             })
@@ -218,11 +218,15 @@ pub fn compare(
             .iter()
             .map(|s| (s.time_s, s.roll_rad.to_degrees()))
             .collect();
-        let line = Line::new(r.mode.name(), mode_color(r.mode), plot::thin(points, 3000));
+        let line = Line::new(
+            r.mode.as_str(),
+            mode_color(&r.mode),
+            plot::thin(points, 3000),
+        );
         // Basic and paper often coincide: paper dashed over a wider basic keeps both visible.
-        roll.lines.push(match r.mode {
-            ValveMode::Basic => line.width(4),
-            ValveMode::Paper => line.dashed(),
+        roll.lines.push(match r.mode.as_str() {
+            "basic" => line.width(4),
+            "paper" => line.dashed(),
             _ => line,
         });
     }
@@ -248,8 +252,8 @@ pub fn compare(
             .iter()
             .map(|r| {
                 (
-                    r.mode.name().to_owned(),
-                    mode_color(r.mode),
+                    r.mode.as_str().to_owned(),
+                    mode_color(&r.mode),
                     present.iter().map(|(.., rel)| rel(&r.normalized)).collect(),
                 )
             })

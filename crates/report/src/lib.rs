@@ -28,6 +28,7 @@
 //! ```
 
 mod compare;
+pub mod heatmap;
 mod paper;
 mod plot;
 
@@ -36,7 +37,7 @@ use std::sync::Arc;
 
 use airride_sim::indexes::RunIndexes;
 use airride_sim::stream::{self, Flow, StreamError};
-use airride_sim::{Corner, RunModel, SimError, StepRecord, ValveMode};
+use airride_sim::{Corner, RunModel, SimError, StepRecord};
 
 pub use compare::{CompareOutput, CompareRow, Comparison, compare};
 pub use paper::{FIGURE_SIZES, report};
@@ -73,7 +74,7 @@ pub enum ReportError {
 /// [`PLOT_RECORDS`] evenly spaced ones, plus those on either side of each valve switch).
 #[derive(Debug)]
 pub(crate) struct Run {
-    pub mode: ValveMode,
+    pub mode: String,
     pub model: Arc<RunModel>,
     pub records: Vec<StepRecord>,
     pub indexes: RunIndexes,
@@ -84,18 +85,21 @@ pub(crate) struct Run {
 pub(crate) fn run_modes(
     scenario: &Path,
     overrides: &[(String, String)],
-    modes: &[ValveMode],
+    modes: &[&str],
 ) -> Result<Vec<Run>, ReportError> {
     let base = RunModel::load(scenario, overrides)?;
     let models = modes
         .iter()
-        .map(|&m| base.with_valves(m).map(|model| (m, Arc::new(model))))
+        .map(|&m| {
+            base.with_valves(m)
+                .map(|model| (m.to_owned(), Arc::new(model)))
+        })
         .collect::<Result<Vec<_>, _>>()?;
     run_models(models)
 }
 
 /// Runs every (mode, model) pair on its own thread.
-pub(crate) fn run_models(models: Vec<(ValveMode, Arc<RunModel>)>) -> Result<Vec<Run>, ReportError> {
+pub(crate) fn run_models(models: Vec<(String, Arc<RunModel>)>) -> Result<Vec<Run>, ReportError> {
     std::thread::scope(|scope| {
         let handles: Vec<_> = models
             .into_iter()
@@ -114,7 +118,7 @@ pub(crate) fn run_models(models: Vec<(ValveMode, Arc<RunModel>)>) -> Result<Vec<
 /// Most records a run keeps for its figures (besides the ones around valve switches).
 const PLOT_RECORDS: u64 = 20_000;
 
-fn simulate(mode: ValveMode, model: Arc<RunModel>) -> Result<Run, ReportError> {
+fn simulate(mode: String, model: Arc<RunModel>) -> Result<Run, ReportError> {
     let every = model.steps_total().div_ceil(PLOT_RECORDS).max(1);
     let mut records: Vec<StepRecord> = Vec::new();
     let mut previous: Option<StepRecord> = None;
@@ -171,14 +175,27 @@ pub(crate) fn write_text(path: &Path, text: &str) -> Result<(), ReportError> {
     })
 }
 
-/// The plot colour of a valve mode.
-pub(crate) fn mode_color(mode: ValveMode) -> plotters::style::RGBColor {
+/// The plot colour of a valve strategy: fixed for the bundled ones, one of a few others (by
+/// the name's bytes, so a strategy keeps its colour from figure to figure) for the rest.
+pub(crate) fn mode_color(mode: &str) -> plotters::style::RGBColor {
     use plot::colors;
     match mode {
-        ValveMode::Soft => colors::SOFT,
-        ValveMode::Hard => colors::HARD,
-        ValveMode::Basic => colors::BASIC,
-        ValveMode::Paper => colors::PAPER,
-        ValveMode::Multichamber => colors::MULTICHAMBER,
+        "soft" => colors::SOFT,
+        "hard" => colors::HARD,
+        "basic" => colors::BASIC,
+        "paper" => colors::PAPER,
+        "multichamber" => colors::MULTICHAMBER,
+        other => {
+            const OTHERS: [plotters::style::RGBColor; 4] = [
+                plotters::style::RGBColor(140, 86, 75),
+                plotters::style::RGBColor(227, 119, 194),
+                plotters::style::RGBColor(188, 189, 34),
+                plotters::style::RGBColor(23, 190, 207),
+            ];
+            let h = other
+                .bytes()
+                .fold(0usize, |h, b| h.wrapping_mul(31).wrapping_add(b as usize));
+            OTHERS[h % OTHERS.len()]
+        }
     }
 }

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use airride_sim::{Corner, StepRecord, ValveMode};
+use airride_sim::{Corner, StepRecord};
 use airride_spring::{AirSpring, AirSpringParams};
 use plotters::prelude::SeriesLabelPosition;
 
@@ -46,12 +46,7 @@ fn size_of(stem: &str) -> (u32, u32) {
 /// Returns the files written.
 pub fn report(scenarios: &Path, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     create_dir(out)?;
-    let modes = [
-        ValveMode::Hard,
-        ValveMode::Basic,
-        ValveMode::Paper,
-        ValveMode::Multichamber,
-    ];
+    let modes = ["hard", "basic", "paper", "multichamber"];
     let braking_path = scenarios.join("paper-braking.toml");
     let chicane_path = scenarios.join("paper-chicane.toml");
     // Both scenarios' runs at once: they are independent.
@@ -178,15 +173,15 @@ fn switches(records: &[StepRecord], c: Corner) -> (Points, Points) {
     (closings, openings)
 }
 
-fn run_of(runs: &[Run], mode: ValveMode) -> Option<&Run> {
+fn run_of<'a>(runs: &'a [Run], mode: &str) -> Option<&'a Run> {
     runs.iter().find(|r| r.mode == mode)
 }
 
 fn thresholds(run: &Run) -> (f64, f64) {
-    let spec = &run.model.controller_spec;
+    let params = &run.model.controller_params;
     (
-        spec.t1_n.unwrap_or(T1_DEFAULT_N),
-        spec.t2_n.unwrap_or(T2_DEFAULT_N),
+        params.number("t1_n", T1_DEFAULT_N).unwrap_or(T1_DEFAULT_N),
+        params.number("t2_n", T2_DEFAULT_N).unwrap_or(T2_DEFAULT_N),
     )
 }
 
@@ -215,7 +210,7 @@ fn load_panel(run: &Run, c: Corner, both_signs: bool) -> Panel {
     let mut p = Panel::new(format!("load transfer {} [N]", corner_name(c)));
     p.lines.push(Line::new(
         "fast estimate (ECU)",
-        mode_color(run.mode),
+        mode_color(&run.mode),
         series(&run.records, |r| r.corners[c].load_transfer_n),
     ));
     p.lines.push(hline(
@@ -247,7 +242,7 @@ fn stroke_panel(run: &Run, c: Corner, closing_level: bool) -> Panel {
     let mut p = Panel::new(format!("stroke {} [mm]", corner_name(c)));
     p.lines.push(Line::new(
         "stroke (compression +)",
-        mode_color(run.mode),
+        mode_color(&run.mode),
         series(&run.records, |r| r.corners[c].stroke_m * 1e3),
     ));
     let (closings, openings) = switches(&run.records, c);
@@ -286,7 +281,7 @@ fn corner_name(c: Corner) -> &'static str {
 
 fn braking_figure(runs: &[Run]) -> Stack {
     let mut panels = Vec::new();
-    if let Some(mc) = run_of(runs, ValveMode::Multichamber) {
+    if let Some(mc) = run_of(runs, "multichamber") {
         let c = Corner::FrontLeft;
         let mut load = load_panel(mc, c, false);
         load.legend = SeriesLabelPosition::UpperRight;
@@ -297,14 +292,14 @@ fn braking_figure(runs: &[Run]) -> Stack {
         let mut pitch = Panel::new("pitch [deg] (nose down +)");
         pitch.lines.push(Line::new(
             "multichamber",
-            mode_color(mc.mode),
+            mode_color(&mc.mode),
             series(&mc.records, |r| r.pitch_rad.to_degrees()),
         ));
-        if let Some(hard) = run_of(runs, ValveMode::Hard) {
+        if let Some(hard) = run_of(runs, "hard") {
             pitch.lines.push(
                 Line::new(
                     "full hard",
-                    mode_color(hard.mode),
+                    mode_color(&hard.mode),
                     series(&hard.records, |r| r.pitch_rad.to_degrees()),
                 )
                 .dashed(),
@@ -314,7 +309,7 @@ fn braking_figure(runs: &[Run]) -> Stack {
         let mut az = Panel::new("A_z [m/s²]");
         az.lines.push(Line::new(
             "A_z at the CoG",
-            mode_color(mc.mode),
+            mode_color(&mc.mode),
             series(&mc.records, |r| r.az_mps2),
         ));
         az.lines.push(
@@ -345,7 +340,7 @@ fn braking_figure(runs: &[Run]) -> Stack {
 
 fn chicane_figure(runs: &[Run]) -> Stack {
     let mut panels = Vec::new();
-    if let Some(mc) = run_of(runs, ValveMode::Multichamber) {
+    if let Some(mc) = run_of(runs, "multichamber") {
         let c = Corner::FrontRight;
         let mut load = load_panel(mc, c, true);
         load.legend = SeriesLabelPosition::LowerRight;
@@ -357,14 +352,14 @@ fn chicane_figure(runs: &[Run]) -> Stack {
         roll.legend = SeriesLabelPosition::LowerRight;
         roll.lines.push(Line::new(
             "multichamber",
-            mode_color(mc.mode),
+            mode_color(&mc.mode),
             series(&mc.records, |r| r.roll_rad.to_degrees()),
         ));
-        if let Some(hard) = run_of(runs, ValveMode::Hard) {
+        if let Some(hard) = run_of(runs, "hard") {
             roll.lines.push(
                 Line::new(
                     "full hard",
-                    mode_color(hard.mode),
+                    mode_color(&hard.mode),
                     series(&hard.records, |r| r.roll_rad.to_degrees()),
                 )
                 .dashed(),
@@ -381,17 +376,17 @@ fn chicane_figure(runs: &[Run]) -> Stack {
 }
 
 fn index_bars(braking: &[Run], chicane: &[Run]) -> Bars {
-    let normalized = |runs: &[Run], mode: ValveMode| {
-        let hard = run_of(runs, ValveMode::Hard)?;
+    let normalized = |runs: &[Run], mode: &str| {
+        let hard = run_of(runs, "hard")?;
         Some(run_of(runs, mode)?.indexes.normalized_by(&hard.indexes))
     };
-    let series = [ValveMode::Basic, ValveMode::Paper, ValveMode::Multichamber]
+    let series = ["basic", "paper", "multichamber"]
         .into_iter()
         .map(|mode| {
             let c = normalized(chicane, mode);
             let b = normalized(braking, mode);
             (
-                mode.name().to_owned(),
+                mode.to_owned(),
                 mode_color(mode),
                 vec![
                     c.and_then(|n| n.j_roll),

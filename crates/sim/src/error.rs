@@ -21,6 +21,16 @@ pub enum SimError {
     /// The valve controller refused an input (a non-finite ECU signal).
     #[error(transparent)]
     Control(#[from] airride_control::ControlError),
+    /// [`crate::Simulation::advance`] was handed a sample taken for another step.
+    #[error(
+        "the ECU sample of step {sampled_at_step} was handed to step {step}: call `sense` once per step"
+    )]
+    StaleSample {
+        /// The step the sample was taken for.
+        sampled_at_step: u64,
+        /// The step being taken.
+        step: u64,
+    },
     /// A quantity became non-finite or left its physical range: the run stopped.
     #[error(
         "the run diverged at t = {time_s:.4} s in stage `{stage}`{}: {quantity} = {value}",

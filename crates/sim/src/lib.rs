@@ -26,13 +26,15 @@ mod suspension;
 mod tires;
 pub mod vehicle;
 
+/// The strategy registry a run model is compiled against.
+pub use airride_control::Registry;
 pub use corner::{Corner, PerCorner};
 pub use error::SimError;
 pub use powertrain::{WheelTorques, steer_angles, wheel_torques};
 pub use record::{CornerRecord, StepRecord};
-pub use run::{InitialState, RunModel, ValveMode, ValvePolicy};
+pub use run::{InitialState, RunModel, ValvePolicy};
 pub use sensors::SensorReadings;
-pub use simulation::{Limits, NoClock, Simulation, Stage, StageClock};
+pub use simulation::{EcuSample, Limits, NoClock, Simulation, Stage, StageClock};
 pub use stream::{Flow, StreamError, Streamed};
 pub use summary::{RunSummary, Summarizer};
 pub use tires::TireContact;

@@ -3,9 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use airride_control::{
-    BasicParams, ControlError, ControllerKind, EcuGeometry, MultichamberParams, ValveController,
-};
+use std::sync::Arc;
+
+use airride_control::{ControlError, DynStrategy, EcuGeometry, ParamValue, Params, Registry};
 use airride_driver::{
     Driver, DriverError, Interpolation, LateralControl, LongitudinalControl, PreviewDriver,
     PreviewDriverParams, SpeedController, SpeedControllerParams, TimeTable, Turn,
@@ -15,165 +15,46 @@ use airride_road::{
     ObstacleShape, Road, RoadDesc, TrackCorrelation, TrackLayout, TrackSelection,
 };
 use airride_spec::{
-    ControllerSpec, CorrelationSpec, InterpolationSpec, LoadedScenario, ObstacleProfileSpec,
-    ObstacleSpec, PathSpec, RoadSpec, ScenarioFile, SpecError, SpeedInputSpec, SteeringInputSpec,
-    TableSpec, TrackSpec, TurnSpec, ValveModeSpec,
+    CorrelationSpec, InterpolationSpec, LoadedScenario, ObstacleProfileSpec, ObstacleSpec,
+    PathSpec, RoadSpec, ScenarioFile, SpecError, SpeedInputSpec, SteeringInputSpec, TableSpec,
+    TrackSpec, TurnSpec,
 };
 
 use crate::error::SimError;
 use crate::vehicle::VehicleModel;
 
-/// Which valve controller a run uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ValveMode {
-    /// Every valve always open (soft).
-    Soft,
-    /// Every valve always closed (hard).
-    Hard,
-    /// The basic hardening logic.
-    Basic,
-    /// The paper's multichamber logic as published.
-    Paper,
-    /// airride's multichamber logic (early inversion detection, stroke-timed re-close).
-    Multichamber,
-}
-
-impl ValveMode {
-    /// All modes, in the order of comparisons and tables.
-    pub const ALL: [ValveMode; 5] = [
-        ValveMode::Soft,
-        ValveMode::Hard,
-        ValveMode::Basic,
-        ValveMode::Paper,
-        ValveMode::Multichamber,
-    ];
-
-    /// The name used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            ValveMode::Soft => "soft",
-            ValveMode::Hard => "hard",
-            ValveMode::Basic => "basic",
-            ValveMode::Paper => "paper",
-            ValveMode::Multichamber => "multichamber",
-        }
-    }
-
-    /// The mode called `name`.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.name() == name)
-    }
-}
-
-impl From<ValveModeSpec> for ValveMode {
-    fn from(spec: ValveModeSpec) -> Self {
-        match spec {
-            ValveModeSpec::Soft => ValveMode::Soft,
-            ValveModeSpec::Hard => ValveMode::Hard,
-            ValveModeSpec::Basic => ValveMode::Basic,
-            ValveModeSpec::Paper => ValveMode::Paper,
-            ValveModeSpec::Multichamber => ValveMode::Multichamber,
-        }
-    }
-}
-
-/// What the valves do: a mode and its compiled controller. The controller reads only what the
-/// ECU measures.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// What the valves do: a registered strategy, built for this car's ECU with the scenario's
+/// `[controller]` parameters. It reads only what the ECU measures.
+#[derive(Debug, Clone)]
 pub struct ValvePolicy {
-    /// The mode.
-    pub mode: ValveMode,
-    /// The controller that carries it out.
-    pub controller: ValveController,
+    /// The strategy's registered name.
+    pub name: String,
+    /// The strategy.
+    pub strategy: Arc<dyn DynStrategy>,
 }
 
 impl ValvePolicy {
-    /// Compiles `mode` for an ECU that knows `geometry`, with the scenario's parameter
-    /// overrides. Parameters a mode does not use are ignored (so one scenario can be run with
-    /// every mode).
+    /// Builds the strategy `name` of `registry` for an ECU that knows `geometry`, with the
+    /// scenario's parameters (those the strategy does not read are ignored, so one scenario
+    /// runs with every strategy), checked for steps of `step_secs`.
     pub fn new(
-        mode: ValveMode,
+        registry: &Registry,
+        name: &str,
         geometry: EcuGeometry,
-        spec: &ControllerSpec,
+        params: &Params,
+        step_secs: f64,
     ) -> Result<Self, ControlError> {
-        let kind = match mode {
-            ValveMode::Soft => ControllerKind::PassiveSoft,
-            ValveMode::Hard => ControllerKind::PassiveHard,
-            ValveMode::Basic => {
-                let d = BasicParams::paper();
-                ControllerKind::Basic(BasicParams {
-                    close_threshold_n: spec.t1_n.unwrap_or(d.close_threshold_n),
-                    open_threshold_n: spec.t2_n.unwrap_or(d.open_threshold_n),
-                    fast_cutoff_hz: spec.fast_cutoff_hz.unwrap_or(d.fast_cutoff_hz),
-                    min_switch_interval_secs: spec
-                        .min_switch_interval_secs
-                        .unwrap_or(d.min_switch_interval_secs),
-                })
-            }
-            ValveMode::Paper => {
-                ControllerKind::Multichamber(multichamber_params(MultichamberParams::paper(), spec))
-            }
-            ValveMode::Multichamber => {
-                ControllerKind::Multichamber(multichamber_params(airride_multichamber(), spec))
-            }
-        };
+        let strategy = registry.build(name, params, geometry)?;
+        strategy.check_step(step_secs)?;
         Ok(Self {
-            mode,
-            controller: ValveController::new(geometry, kind)?,
+            name: name.to_owned(),
+            strategy,
         })
     }
 
-    /// The mode's name.
-    pub fn name(&self) -> &'static str {
-        self.mode.name()
-    }
-}
-
-/// airride's multichamber logic: the paper's, plus the refinements the full car needs. On the
-/// car the load estimate lags the steering by ~0.3 s and the stroke follows the load, so an
-/// inversion detected from the load comes when the stroke has already crossed: re-closing there
-/// traps the wrong air (worse than hard). The steering-wheel lead (a fast counter-steer past the
-/// centre) opens while the stroke is still on the side being left, and the committed re-close
-/// closes there, referenced to the new side.
-pub fn airride_multichamber() -> MultichamberParams {
-    MultichamberParams {
-        steering_lead: true,
-        steering_lead_min_rate_radps: 2.0,
-        steering_lead_min_angle_rad: 3f64.to_radians(),
-        lead_reclose: true,
-        ..MultichamberParams::improved()
-    }
-}
-
-fn multichamber_params(d: MultichamberParams, s: &ControllerSpec) -> MultichamberParams {
-    MultichamberParams {
-        close_threshold_n: s.t1_n.unwrap_or(d.close_threshold_n),
-        open_threshold_n: s.t2_n.unwrap_or(d.open_threshold_n),
-        inversion_threshold_n: s.t3_n.unwrap_or(d.inversion_threshold_n),
-        fast_cutoff_hz: s.fast_cutoff_hz.unwrap_or(d.fast_cutoff_hz),
-        slow_cutoff_hz: s.slow_cutoff_hz.unwrap_or(d.slow_cutoff_hz),
-        min_switch_interval_secs: s
-            .min_switch_interval_secs
-            .unwrap_or(d.min_switch_interval_secs),
-        kick_tolerance_m: s.kick_tolerance_m.unwrap_or(d.kick_tolerance_m),
-        backup_open_secs: s.backup_secs.unwrap_or(d.backup_open_secs),
-        kick_avoidance: s.kick_avoidance.unwrap_or(d.kick_avoidance),
-        inversion_management: s.inversion_management.unwrap_or(d.inversion_management),
-        early_inversion: s.early_inversion.unwrap_or(d.early_inversion),
-        inversion_horizon_secs: s.inversion_horizon_secs.unwrap_or(d.inversion_horizon_secs),
-        inversion_min_rate_n_per_s: s
-            .inversion_min_rate_n_per_s
-            .unwrap_or(d.inversion_min_rate_n_per_s),
-        inversion_confirm_n: s.inversion_confirm_n.unwrap_or(d.inversion_confirm_n),
-        steering_lead: s.steering_lead.unwrap_or(d.steering_lead),
-        steering_lead_min_rate_radps: s
-            .steering_lead_min_rate_radps
-            .unwrap_or(d.steering_lead_min_rate_radps),
-        stroke_timed_reclose: s.stroke_timed_reclose.unwrap_or(d.stroke_timed_reclose),
-        steering_lead_min_angle_rad: s
-            .steering_lead_min_angle_deg
-            .map_or(d.steering_lead_min_angle_rad, f64::to_radians),
-        lead_reclose: s.lead_reclose.unwrap_or(d.lead_reclose),
+    /// The strategy's name.
+    pub fn name(&self) -> &str {
+        &self.name
     }
 }
 
@@ -213,8 +94,11 @@ pub struct RunModel {
     pub valves: ValvePolicy,
     /// What the ECU knows of the car.
     pub ecu_geometry: EcuGeometry,
-    /// The scenario's controller parameters (kept so the run can be repeated with another mode).
-    pub controller_spec: ControllerSpec,
+    /// The scenario's `[controller]` parameters (kept so the run can be repeated with another
+    /// strategy).
+    pub controller_params: Params,
+    /// The strategies this run can be given (`--valves`, [`RunModel::with_valves`]).
+    pub registry: Arc<Registry>,
     /// Simulated time [s].
     pub duration_secs: f64,
     /// Integration step [s].
@@ -242,20 +126,35 @@ impl RunModel {
         (self.duration_secs / self.step_secs).round() as u64
     }
 
-    /// Reads, checks and compiles the scenario at `path` with `key=value` overrides. A problem
-    /// with a value an override set names the override (`--set KEY=VALUE`) and the file.
+    /// Reads, checks and compiles the scenario at `path` with `key=value` overrides, with
+    /// airride's strategies ([`Registry::bundled`]). A problem with a value an override set
+    /// names the override (`--set KEY=VALUE`) and the file.
     pub fn load(path: &Path, overrides: &[(String, String)]) -> Result<Self, SimError> {
+        Self::load_in(path, overrides, Arc::new(Registry::bundled()))
+    }
+
+    /// [`RunModel::load`] with the strategies of `registry` (a user's own among them).
+    pub fn load_in(
+        path: &Path,
+        overrides: &[(String, String)],
+        registry: Arc<Registry>,
+    ) -> Result<Self, SimError> {
         let loaded = ScenarioFile::load(path, overrides)?;
-        let mut model = Self::compile(&loaded).map_err(|e| blame(e, &loaded, overrides))?;
+        let vehicle =
+            VehicleModel::compile(&loaded.vehicle).map_err(|e| blame(e, &loaded, overrides))?;
+        let mut model = Self::compile_in(&loaded, vehicle, registry)
+            .map_err(|e| blame(e, &loaded, overrides))?;
         model.overrides = overrides.to_vec();
         Ok(model)
     }
 
     /// Every problem compiling `loaded` meets, not only the first: the vehicle's (all of
     /// [`VehicleModel::problems`]; then nothing that needs the vehicle is checked), the road,
-    /// the driver, and the valve controller of the scenario's mode and of every other mode
-    /// (`--valves` and `compare` build them all), each checked for the run's step.
+    /// the driver, the `[controller]` table, and the strategy of the scenario and of every
+    /// other bundled one (`--valves` and `compare` build them all), each checked for the run's
+    /// step.
     pub fn problems(loaded: &LoadedScenario) -> Vec<SimError> {
+        let registry = Registry::bundled();
         let vehicle = match VehicleModel::compile(&loaded.vehicle) {
             Ok(v) => v,
             Err(_) => return VehicleModel::problems(&loaded.vehicle),
@@ -270,11 +169,20 @@ impl RunModel {
         if let Err(e) = build_driver(file, path, &vehicle, &initial) {
             problems.push(e);
         }
+        let params = match controller_params(path, &file.controller, &registry) {
+            Ok(p) => p,
+            Err(e) => {
+                problems.push(e);
+                return problems;
+            }
+        };
         let geometry = ecu_geometry(loaded, &vehicle);
-        let own: ValveMode = file.valves.into();
+        let own = file.valves.as_str();
+        let names = registry.names();
         let mut seen = Vec::new();
-        for mode in std::iter::once(own).chain(ValveMode::ALL.into_iter().filter(|&m| m != own)) {
-            let Err(e) = checked_policy(mode, geometry, &file.controller, file.step_secs) else {
+        for name in std::iter::once(own).chain(names.into_iter().filter(|&m| m != own)) {
+            let Err(e) = ValvePolicy::new(&registry, name, geometry, &params, file.step_secs)
+            else {
                 continue;
             };
             let e = controller_error(path, &loaded.vehicle.path, &e);
@@ -283,7 +191,7 @@ impl RunModel {
                 continue;
             }
             seen.push(message.clone());
-            problems.push(if mode == own {
+            problems.push(if name == own {
                 e
             } else {
                 let SimError::Spec(SpecError::Invalid { path, field, rule }) = e else {
@@ -293,32 +201,43 @@ impl RunModel {
                 SimError::Spec(SpecError::Invalid {
                     path,
                     field,
-                    rule: format!("{rule} (with --valves {})", mode.name()),
+                    rule: format!("{rule} (with --valves {name})"),
                 })
             });
         }
         problems
     }
 
-    /// Compiles a loaded scenario and its vehicle.
+    /// Compiles a loaded scenario and its vehicle with airride's strategies.
     pub fn compile(loaded: &LoadedScenario) -> Result<Self, SimError> {
         let vehicle = VehicleModel::compile(&loaded.vehicle)?;
         Self::compile_with(loaded, vehicle)
     }
 
-    /// Compiles a loaded scenario for an already compiled vehicle.
+    /// Compiles a loaded scenario for an already compiled vehicle, with airride's strategies.
     pub fn compile_with(loaded: &LoadedScenario, vehicle: VehicleModel) -> Result<Self, SimError> {
+        Self::compile_in(loaded, vehicle, Arc::new(Registry::bundled()))
+    }
+
+    /// Compiles a loaded scenario for an already compiled vehicle, with the strategies of
+    /// `registry`.
+    pub fn compile_in(
+        loaded: &LoadedScenario,
+        vehicle: VehicleModel,
+        registry: Arc<Registry>,
+    ) -> Result<Self, SimError> {
         let file = &loaded.file;
         let path = loaded.path.as_path();
         let road = build_road(&file.road, file.seed, path, &vehicle)?;
         let initial = initial_state(file);
         let (driver, driver_path, gates) = build_driver(file, path, &vehicle, &initial)?;
         let ecu_geometry = ecu_geometry(loaded, &vehicle);
-        let controller_spec = file.controller;
-        let valves = checked_policy(
-            file.valves.into(),
+        let controller_params = controller_params(path, &file.controller, &registry)?;
+        let valves = ValvePolicy::new(
+            &registry,
+            &file.valves,
             ecu_geometry,
-            &controller_spec,
+            &controller_params,
             file.step_secs,
         )
         .map_err(|e| controller_error(path, &loaded.vehicle.path, &e))?;
@@ -333,7 +252,8 @@ impl RunModel {
             gates,
             valves,
             ecu_geometry,
-            controller_spec,
+            controller_params,
+            registry,
             duration_secs: file.duration_secs,
             step_secs: file.step_secs,
             seed: file.seed,
@@ -350,25 +270,26 @@ impl RunModel {
         })
     }
 
-    /// The same run with another valve mode (the scenario's controller parameters kept),
-    /// checked as the scenario's own mode is (the parameters, and the filters for the run's
+    /// The same run with the strategy `name` (the scenario's controller parameters kept),
+    /// checked as the scenario's own is (the parameters, and the filters for the run's
     /// step); a problem names the scenario file and the `controller.` field, or the override
     /// that set it.
-    pub fn with_valves(&self, mode: ValveMode) -> Result<Self, SimError> {
-        let valves = self.valve_policy(mode)?;
+    pub fn with_valves(&self, name: &str) -> Result<Self, SimError> {
+        let valves = self.valve_policy(name)?;
         Ok(Self {
             valves,
             ..self.clone()
         })
     }
 
-    /// The valve policy of `mode` with the scenario's controller parameters, checked for the
-    /// run's step.
-    pub fn valve_policy(&self, mode: ValveMode) -> Result<ValvePolicy, SimError> {
-        checked_policy(
-            mode,
+    /// The strategy `name` with the scenario's controller parameters, checked for the run's
+    /// step.
+    pub fn valve_policy(&self, name: &str) -> Result<ValvePolicy, SimError> {
+        ValvePolicy::new(
+            &self.registry,
+            name,
             self.ecu_geometry,
-            &self.controller_spec,
+            &self.controller_params,
             self.step_secs,
         )
         .map_err(|e| {
@@ -378,16 +299,33 @@ impl RunModel {
     }
 }
 
-/// The policy of `mode`, with its filters checked for steps of `step_secs`.
-fn checked_policy(
-    mode: ValveMode,
-    geometry: EcuGeometry,
-    spec: &ControllerSpec,
-    step_secs: f64,
-) -> Result<ValvePolicy, ControlError> {
-    let policy = ValvePolicy::new(mode, geometry, spec)?;
-    policy.controller.validate_for_dt(step_secs)?;
-    Ok(policy)
+/// The `[controller]` table as strategy parameters: numbers (integers too) and switches,
+/// every key one some registered strategy reads.
+fn controller_params(
+    path: &Path,
+    table: &airride_spec::TomlTable,
+    registry: &Registry,
+) -> Result<Params, SimError> {
+    let mut params = Params::new();
+    for (key, value) in table {
+        let value = match value {
+            airride_spec::TomlValue::Float(x) => ParamValue::Number(*x),
+            airride_spec::TomlValue::Integer(i) => ParamValue::Number(*i as f64),
+            airride_spec::TomlValue::Boolean(b) => ParamValue::Flag(*b),
+            other => {
+                return Err(invalid(
+                    path,
+                    format!("controller.{key}"),
+                    format!("= {other} must be a number or true/false"),
+                ));
+            }
+        };
+        params.set(key.clone(), value);
+    }
+    registry
+        .check_keys(&params)
+        .map_err(|e| controller_error(path, path, &e))?;
+    Ok(params)
 }
 
 fn initial_state(file: &ScenarioFile) -> InitialState {
@@ -439,28 +377,43 @@ fn blame_paths(
     SimError::Spec(blamed)
 }
 
-/// A controller parameter error, named as in the scenario's `[controller]` section or the
-/// vehicle's `[ecu]` section.
+/// A strategy error, named as in the scenario's `[controller]` section (whose keys are the
+/// parameters' names), its `valves` field, or the vehicle's `[ecu]` section.
 fn controller_error(scenario: &Path, vehicle: &Path, e: &ControlError) -> SimError {
-    // The rule follows the file's field name: `controller.t2_n` = 400 must be …
-    let message = match e {
-        ControlError::Parameter { value, rule, .. } => format!("= {value} {rule}"),
-        other => other.to_string(),
-    };
-    let param = match e {
-        ControlError::Parameter { parameter, .. } => *parameter,
-        _ => "controller",
-    };
-    let (path, field) = match param {
-        "controller" => (scenario, "controller".to_owned()),
-        p if p.starts_with("geometry.") => (vehicle, format!("ecu.{}", &p["geometry.".len()..])),
-        "close_threshold_n" => (scenario, "controller.t1_n".to_owned()),
-        "open_threshold_n" => (scenario, "controller.t2_n".to_owned()),
-        "inversion_threshold_n" => (scenario, "controller.t3_n".to_owned()),
-        "backup_open_secs" => (scenario, "controller.backup_secs".to_owned()),
-        other => (scenario, format!("controller.{other}")),
-    };
-    invalid(path, field, message)
+    match e {
+        ControlError::Parameter {
+            parameter,
+            value,
+            rule,
+        } => match parameter.strip_prefix("geometry.") {
+            Some(g) => invalid(vehicle, format!("ecu.{g}"), format!("= {value} {rule}")),
+            None => invalid(
+                scenario,
+                format!("controller.{parameter}"),
+                format!("= {value} {rule}"),
+            ),
+        },
+        ControlError::ParameterType {
+            parameter,
+            expected,
+            found,
+        } => invalid(
+            scenario,
+            format!("controller.{parameter}"),
+            format!("= {found} must be {expected}"),
+        ),
+        ControlError::UnknownParameter { parameter, known } => invalid(
+            scenario,
+            format!("controller.{parameter}"),
+            format!("is not a parameter of any valve strategy (they are: {known})"),
+        ),
+        ControlError::UnknownStrategy { name, known } => invalid(
+            scenario,
+            "valves",
+            format!("= \"{name}\" is not a valve strategy (there are: {known})"),
+        ),
+        other => invalid(scenario, "controller", other.to_string()),
+    }
 }
 
 fn invalid(path: &Path, field: impl Into<String>, rule: impl Into<String>) -> SimError {

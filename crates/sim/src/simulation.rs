@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use airride_control::{ControllerState, CornerReport, EcuInputs};
+use airride_control::{CornerReport, EcuInputs, StrategyState};
 use airride_driver::{DriverInputs, DriverState, VehicleObservation};
 use airride_spec::{LimitName, LimitsSpec};
 use airride_spring::{AirSpringState, StrutForces};
@@ -117,6 +117,15 @@ impl Default for Limits {
     }
 }
 
+/// What the ECU measured for one step ([`Simulation::sense`]): the input of a strategy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EcuSample {
+    /// What the ECU hands a strategy.
+    pub inputs: EcuInputs,
+    /// The step it was taken for (steps done before it).
+    step: u64,
+}
+
 /// A running simulation: the immutable run model and everything that advances in time.
 #[derive(Debug)]
 pub struct Simulation {
@@ -129,7 +138,7 @@ pub struct Simulation {
     sensors: SensorState,
     readings: SensorReadings,
     ecu: EcuState,
-    controller: ControllerState,
+    controller: StrategyState,
     cog_velocity_prev: DVec3,
     axle_vz_prev: [f64; 2],
     /// Each tire's effective rolling radius under its static load [m] (the wheel-spin limit).
@@ -194,8 +203,8 @@ impl Simulation {
         }
         let mut kin = Kinematics::new(vehicle);
         kin.update(vehicle, &physics);
-        let controller = run.valves.controller.initial_state();
-        let valve_open = controller.valve_open();
+        let controller = run.valves.strategy.initial_state();
+        let valve_open = run.valves.strategy.valve_open(&controller);
         let springs =
             PerCorner::from_fn(|c| vehicle.struts[c].spring.static_state(valve_open[c.index()]));
         let sensors = SensorState::new(vehicle, &kin, run.seed);
@@ -267,22 +276,66 @@ impl Simulation {
     }
 
     /// [`Simulation::step`], reporting the end of each stage to `clock` (for profiling; the
-    /// physics is the same whatever the clock).
+    /// physics is the same whatever the clock). It is [`Simulation::sense`], then
+    /// [`Simulation::decide`], then [`Simulation::advance_with`].
     pub fn step_with(&mut self, clock: &mut impl StageClock) -> Result<&StepRecord, SimError> {
+        clock.start();
+        let sample = self.sense();
+        let reports = self.decide(&sample)?;
+        self.advance_with(sample, &reports, clock)
+    }
+
+    /// The first part of a step: what the ECU measures for it (accelerations with gravity
+    /// removed, strokes, steering wheel), from the readings of the last step. Call it once per
+    /// step (it advances the ECU's signal processing), hand the sample to a strategy
+    /// ([`Simulation::decide`] runs the run's own) and both to [`Simulation::advance`].
+    pub fn sense(&mut self) -> EcuSample {
+        let dt = self.physics.dt_secs();
+        EcuSample {
+            inputs: self.ecu_inputs(dt),
+            step: self.steps_done,
+        }
+    }
+
+    /// The second part: the run's strategy decides the valve commands from the sample, on
+    /// the strategy state this simulation keeps. An external loop may skip it and hand
+    /// [`Simulation::advance`] reports of its own.
+    pub fn decide(&mut self, sample: &EcuSample) -> Result<[CornerReport; 4], SimError> {
+        let dt = self.physics.dt_secs();
+        let strategy = &self.run.valves.strategy;
+        Ok(strategy.decide(&mut self.controller, &sample.inputs, dt)?)
+    }
+
+    /// The last part: the valves as `reports` command, the driver, struts, tires, the
+    /// multibody step, the sensors and the record. A sample of another step is refused.
+    pub fn advance(
+        &mut self,
+        sample: EcuSample,
+        reports: &[CornerReport; 4],
+    ) -> Result<&StepRecord, SimError> {
+        self.advance_with(sample, reports, &mut NoClock)
+    }
+
+    /// [`Simulation::advance`], reporting the end of each stage to `clock`.
+    pub fn advance_with(
+        &mut self,
+        sample: EcuSample,
+        reports: &[CornerReport; 4],
+        clock: &mut impl StageClock,
+    ) -> Result<&StepRecord, SimError> {
+        if sample.step != self.steps_done {
+            return Err(SimError::StaleSample {
+                sampled_at_step: sample.step,
+                step: self.steps_done,
+            });
+        }
         let dt = self.physics.dt_secs();
         let run = Arc::clone(&self.run);
         let vehicle = &run.vehicle;
-        clock.start();
-
         // Driver: sees the car as a driver would.
         let observation = self.observation();
         let inputs = run.driver.update(&mut self.driver, &observation, dt);
-        // Control: the valve commands, from the ECU's readings only.
-        let ecu_inputs = self.ecu_inputs(dt);
-        let reports = run
-            .valves
-            .controller
-            .update(&mut self.controller, &ecu_inputs, dt)?;
+        let reports = *reports;
         let valve_open = PerCorner(reports.map(|r| r.valve_open));
         clock.lap(Stage::DriverAndControl);
         // Kick: what each opening valve is about to do to its spring force.

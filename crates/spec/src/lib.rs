@@ -25,12 +25,13 @@ pub use error::{Checker, SpecError};
 pub use limits::{LimitName, LimitsSpec};
 pub use load::{parse_table, read_table, read_text, resolve, set_override, type_problems};
 pub use scenario::{
-    ControllerSpec, CorrelationSpec, DriverSpec, InitialSpec, InterpolationSpec, LoadedScenario,
+    CorrelationSpec, DEFAULT_VALVES, DriverSpec, InitialSpec, InterpolationSpec, LoadedScenario,
     MAX_DURATION_SECS, ObstacleProfileSpec, ObstacleSpec, OutputSpec, PathSpec, RoadSpec,
-    ScenarioFile, SpeedInputSpec, SteeringInputSpec, TableSpec, TrackSpec, TurnSpec, ValveModeSpec,
+    ScenarioFile, SpeedInputSpec, SteeringInputSpec, TableSpec, TrackSpec, TurnSpec,
 };
 /// The TOML table type files are read into (overrides apply to it before it is typed).
 pub use toml::Table as TomlTable;
+pub use toml::Value as TomlValue;
 pub use vehicle::{
     AirSpringSpec, BrakeSpec, CornerNames, DamperSpec, DriveLayoutSpec, DriveSpec, EcuSpec,
     EndStopSpec, ImuSpec, JointNames, LoadedVehicle, SensorSpec, SteeringSpec, TireModelSpec,

@@ -14,84 +14,11 @@ use crate::budget::{
 use crate::error::{Checker, SpecError};
 use crate::load::{from_table, read_table, resolve, set_override};
 
-/// What the valves do.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum ValveModeSpec {
-    /// Always open: the big, soft spring.
-    #[default]
-    Soft,
-    /// Always closed: the small, hard spring.
-    Hard,
-    /// The basic hardening logic: close above T1, open below T2.
-    Basic,
-    /// The paper's multichamber logic as published (kick avoidance and inversion management
-    /// by filter signs).
-    Paper,
-    /// airride's multichamber logic: the paper's, with early inversion detection and a
-    /// stroke-timed re-close.
-    Multichamber,
-}
+/// The valve strategy of a scenario that names none: every valve open.
+pub const DEFAULT_VALVES: &str = "soft";
 
-impl ValveModeSpec {
-    /// The name used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            ValveModeSpec::Soft => "soft",
-            ValveModeSpec::Hard => "hard",
-            ValveModeSpec::Basic => "basic",
-            ValveModeSpec::Paper => "paper",
-            ValveModeSpec::Multichamber => "multichamber",
-        }
-    }
-}
-
-/// Valve-controller parameters. Each is optional: omitted ones take the chosen configuration's
-/// defaults (`docs/model/controllers.md`, "Switches and defaults": T1 300 N, T2 150 N, T3 300 N,
-/// 4 / 0.4 Hz, 100 ms, 2 mm, 0.5 s).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct ControllerSpec {
-    /// T1, closing threshold on |F_fast| [N].
-    pub t1_n: Option<f64>,
-    /// T2, opening threshold [N].
-    pub t2_n: Option<f64>,
-    /// T3, inversion threshold [N].
-    pub t3_n: Option<f64>,
-    /// Fast filter cut-off [Hz].
-    pub fast_cutoff_hz: Option<f64>,
-    /// Slow filter cut-off [Hz].
-    pub slow_cutoff_hz: Option<f64>,
-    /// Minimum valve switching interval [s].
-    pub min_switch_interval_secs: Option<f64>,
-    /// Kick-free stroke tolerance [m].
-    pub kick_tolerance_m: Option<f64>,
-    /// Backup opening time [s].
-    pub backup_secs: Option<f64>,
-    /// Kick-force avoidance on or off.
-    pub kick_avoidance: Option<bool>,
-    /// Maneuver-inversion management on or off.
-    pub inversion_management: Option<bool>,
-    /// Early inversion detection by the predicted zero crossing of the load estimate.
-    pub early_inversion: Option<bool>,
-    /// Horizon of the predicted zero crossing [s].
-    pub inversion_horizon_secs: Option<f64>,
-    /// Minimum rate of the load estimate for an early inversion [N/s].
-    pub inversion_min_rate_n_per_s: Option<f64>,
-    /// How far the unfiltered estimate must already be on the other side [N].
-    pub inversion_confirm_n: Option<f64>,
-    /// Steering-wheel-rate lead signal on or off.
-    pub steering_lead: Option<bool>,
-    /// Minimum steering-wheel rate of the lead [rad/s].
-    pub steering_lead_min_rate_radps: Option<f64>,
-    /// Re-close after an inversion opening by the stroke instead of by the dwell alone.
-    pub stroke_timed_reclose: Option<bool>,
-    /// The steering lead also needs the wheel past the centre towards the new side by this
-    /// angle [deg].
-    pub steering_lead_min_angle_deg: Option<f64>,
-    /// A lead-triggered inversion opening re-closes at the end of the dwell, referenced to the
-    /// predicted new side.
-    pub lead_reclose: Option<bool>,
+fn default_valves() -> String {
+    DEFAULT_VALVES.to_owned()
 }
 
 /// How a table is read between its points.
@@ -453,12 +380,15 @@ pub struct ScenarioFile {
     /// Seed of every random number in the run (sensor noise, random roads).
     #[serde(default)]
     pub seed: u64,
-    /// What the valves do.
+    /// The valve strategy, by its registered name (`airride strategies` lists them); checked
+    /// when the scenario is compiled against the registry.
+    #[serde(default = "default_valves")]
+    pub valves: String,
+    /// The strategies' parameters: key → number or `true`/`false`. Each strategy reads the
+    /// keys it declares, with defaults for the others; a key no strategy declares, or a value
+    /// of the wrong type, is refused when the scenario is compiled.
     #[serde(default)]
-    pub valves: ValveModeSpec,
-    /// Valve-controller parameters for `basic`, `paper` and `multichamber`.
-    #[serde(default)]
-    pub controller: ControllerSpec,
+    pub controller: toml::Table,
     /// The road.
     pub road: RoadSpec,
     /// The start.

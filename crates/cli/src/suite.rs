@@ -1,0 +1,588 @@
+//! Maneuver suites: a suite file lists scenarios; `airride suite` runs each with every valve
+//! strategy asked for and writes, per scenario and strategy, the handling and comfort figures
+//! a strategy is judged on, each also normalized by the passive hard car and by the basic
+//! logic, as `summary.{csv,json,md}` and heatmaps (scenarios × strategies).
+//!
+//! A suite file (TOML):
+//! ```toml
+//! name = "handling"
+//! description = "..."
+//! valves = ["soft", "hard", "basic", "paper", "multichamber"]   # default strategies
+//! [[scenario]]
+//! path = "../scenarios/paper-chicane.toml"                      # relative to the suite file
+//! tags = ["chicane", "paper"]                                   # optional
+//! ```
+//!
+//! The figures of one run ([`SuiteMetrics`]): peak |roll| and |pitch|; J_roll and J_pitch where
+//! held phases exist; the residual lean, the largest |roll| at an instant when the steering
+//! wheel has been within ±[`CENTRED_WHEEL_DEG`] of centre and |a_y| below
+//! [`STRAIGHT_AY_MPS2`] for the [`SETTLE_SECS`] before it; the largest kick; J_z at the CoG and
+//! above each axle; the Wk-weighted rms of a_z; the valve switches per second of the busiest
+//! corner; and the openings at a maneuver inversion (into INV_OPEN) and the others.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use airride_control::{CornerMode, Registry};
+use airride_sim::indexes::RunIndexes;
+use airride_sim::stream::{self, Flow, StreamError};
+use airride_sim::{Corner, RunModel, StepRecord};
+use serde::{Deserialize, Serialize};
+
+/// The steering wheel counts as centred within this angle of zero [deg].
+pub const CENTRED_WHEEL_DEG: f64 = 1.0;
+/// The car counts as going straight below this |a_y| [m/s²].
+pub const STRAIGHT_AY_MPS2: f64 = 0.3;
+/// How long wheel and car must have been straight before the lean is residual [s].
+pub const SETTLE_SECS: f64 = 1.0;
+
+/// A suite file as written.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SuiteFile {
+    name: String,
+    #[serde(default)]
+    description: String,
+    #[serde(default)]
+    valves: Vec<String>,
+    scenario: Vec<EntryFile>,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EntryFile {
+    path: PathBuf,
+    #[serde(default)]
+    tags: Vec<String>,
+}
+
+/// A suite: its scenarios (paths resolved) and default strategies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Suite {
+    /// The suite file.
+    pub path: PathBuf,
+    /// Its name.
+    pub name: String,
+    /// What it covers.
+    pub description: String,
+    /// The strategies it runs when none are asked for.
+    pub valves: Vec<String>,
+    /// The scenario files, resolved against the suite file, with their tags.
+    pub scenarios: Vec<(PathBuf, Vec<String>)>,
+}
+
+impl Suite {
+    /// Reads a suite file. Errors name the file and the field; every scenario must exist.
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        if text.len() > 1 << 20 {
+            return Err(format!("{}: a suite file is at most 1 MiB", path.display()));
+        }
+        let file: SuiteFile =
+            toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        if file.scenario.is_empty() {
+            return Err(format!(
+                "{}: `scenario` must list at least one [[scenario]]",
+                path.display()
+            ));
+        }
+        let mut scenarios = Vec::new();
+        for (i, e) in file.scenario.iter().enumerate() {
+            let resolved = airride_spec::resolve(path, &e.path);
+            if !resolved.is_file() {
+                return Err(format!(
+                    "{}: scenario[{i}].path = \"{}\": no such file ({})",
+                    path.display(),
+                    e.path.display(),
+                    resolved.display()
+                ));
+            }
+            if scenarios.iter().any(|(p, _)| p == &resolved) {
+                return Err(format!(
+                    "{}: scenario[{i}].path = \"{}\" is listed twice",
+                    path.display(),
+                    e.path.display()
+                ));
+            }
+            scenarios.push((resolved, e.tags.clone()));
+        }
+        Ok(Self {
+            path: path.to_owned(),
+            name: file.name,
+            description: file.description,
+            valves: file.valves,
+            scenarios,
+        })
+    }
+}
+
+/// The figures of one run (SI inside; degrees where the name says so).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct SuiteMetrics {
+    /// Largest |roll| [deg].
+    pub peak_roll_deg: f64,
+    /// Largest |pitch| [deg].
+    pub peak_pitch_deg: f64,
+    /// J_roll, where held phases exist [deg].
+    pub j_roll_deg: Option<f64>,
+    /// J_pitch, where held phases exist [deg].
+    pub j_pitch_deg: Option<f64>,
+    /// Residual lean on the straight after a maneuver [deg] (see the module docs); `None` if
+    /// the run never settles straight.
+    pub residual_lean_deg: Option<f64>,
+    /// Largest kick at an opening [N].
+    pub max_kick_n: f64,
+    /// J_z at the CoG [m/s²].
+    pub j_z_mps2: Option<f64>,
+    /// J_z above the front axle [m/s²].
+    pub j_z_front_mps2: Option<f64>,
+    /// J_z above the rear axle [m/s²].
+    pub j_z_rear_mps2: Option<f64>,
+    /// Wk-weighted rms of a_z [m/s²].
+    pub wk_rms_mps2: Option<f64>,
+    /// Valve switches per second of the busiest corner [1/s].
+    pub switches_per_s: f64,
+    /// Openings into INV_OPEN (a maneuver inversion), all corners.
+    pub inversion_openings: usize,
+    /// Every other opening, all corners.
+    pub other_openings: usize,
+}
+
+/// One row of a suite's summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SuiteRow {
+    /// The scenario file.
+    pub scenario: String,
+    /// The scenario's name.
+    pub name: String,
+    /// The strategy.
+    pub strategy: String,
+    /// `ok`, or the error.
+    pub status: String,
+    /// The figures (defaults when the run failed).
+    pub metrics: SuiteMetrics,
+}
+
+/// Runs every scenario of `suite` with every strategy of `strategies` (registered in
+/// `registry`) on `jobs` threads; rows in scenario-then-strategy order, whatever `jobs`.
+/// `progress(done, total)` is called after each run.
+pub fn run(
+    suite: &Suite,
+    strategies: &[String],
+    registry: &Arc<Registry>,
+    jobs: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<SuiteRow> {
+    let combos: Vec<(&Path, &str)> = suite
+        .scenarios
+        .iter()
+        .flat_map(|(p, _)| strategies.iter().map(move |s| (p.as_path(), s.as_str())))
+        .collect();
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let slots = std::sync::Mutex::new(vec![None; combos.len()]);
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.clamp(1, combos.len().max(1)) {
+            scope.spawn(|| {
+                loop {
+                    if crate::interrupt::requested().is_some() {
+                        break;
+                    }
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&(scenario, strategy)) = combos.get(i) else {
+                        break;
+                    };
+                    let row = run_one(scenario, strategy, registry);
+                    slots.lock().expect("no worker panics holding the lock")[i] = Some(row);
+                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, combos.len());
+                }
+            });
+        }
+    });
+    let slots = slots.into_inner().expect("no worker panicked");
+    slots
+        .into_iter()
+        .zip(&combos)
+        .map(|(row, &(scenario, strategy))| {
+            row.unwrap_or_else(|| SuiteRow {
+                scenario: scenario.display().to_string(),
+                name: String::new(),
+                strategy: strategy.to_owned(),
+                status: "interrupted".to_owned(),
+                metrics: SuiteMetrics::default(),
+            })
+        })
+        .collect()
+}
+
+/// One scenario with one strategy.
+pub fn run_one(scenario: &Path, strategy: &str, registry: &Arc<Registry>) -> SuiteRow {
+    let mut row = SuiteRow {
+        scenario: scenario.display().to_string(),
+        name: String::new(),
+        strategy: strategy.to_owned(),
+        status: "ok".to_owned(),
+        metrics: SuiteMetrics::default(),
+    };
+    let model = RunModel::load_in(scenario, &[], Arc::clone(registry))
+        .and_then(|m| m.with_valves(strategy));
+    let model = match model {
+        Ok(m) => Arc::new(m),
+        Err(e) => {
+            row.status = e.to_string();
+            return row;
+        }
+    };
+    row.name = model.name.clone();
+    match measure(&model) {
+        Ok(m) => row.metrics = m,
+        Err(e) => row.status = e,
+    }
+    row
+}
+
+/// Runs `model` and measures it.
+pub fn measure(model: &Arc<RunModel>) -> Result<SuiteMetrics, String> {
+    let mut lean = ResidualLean::default();
+    let mut openings = (0usize, 0usize);
+    let mut last: Option<[(bool, u8); 4]> = None;
+    let streamed = stream::run(model, |_, record: &StepRecord, _| {
+        lean.sample(record);
+        let now = Corner::ALL.map(|c| {
+            let r = &record.corners[c];
+            (r.valve_open, r.controller_state)
+        });
+        if let Some(before) = last {
+            for (b, n) in before.iter().zip(now) {
+                if !b.0 && n.0 {
+                    if n.1 == CornerMode::InvOpen.code() {
+                        openings.0 += 1;
+                    } else {
+                        openings.1 += 1;
+                    }
+                }
+            }
+        }
+        last = Some(now);
+        Ok::<_, std::convert::Infallible>(Flow::Continue(()))
+    })
+    .map_err(|e| match e {
+        StreamError::Sim(e) => e.to_string(),
+        StreamError::Observer(e) => match e {},
+    })?;
+    let ix: &RunIndexes = &streamed.indexes;
+    let s = &streamed.summary;
+    let duration = s.duration_secs.max(f64::MIN_POSITIVE);
+    let busiest = Corner::ALL
+        .iter()
+        .map(|&c| ix.switches[c].openings + ix.switches[c].closings)
+        .max()
+        .unwrap_or(0);
+    Ok(SuiteMetrics {
+        peak_roll_deg: s.peak_roll_rad.to_degrees(),
+        peak_pitch_deg: s.peak_pitch_rad.to_degrees(),
+        j_roll_deg: ix.j_roll_rad.map(f64::to_degrees),
+        j_pitch_deg: ix.j_pitch_rad.map(f64::to_degrees),
+        residual_lean_deg: lean.max_rad.map(f64::to_degrees),
+        max_kick_n: ix.max_kick_n,
+        j_z_mps2: ix.j_z_mps2,
+        j_z_front_mps2: ix.j_z_front_mps2,
+        j_z_rear_mps2: ix.j_z_rear_mps2,
+        wk_rms_mps2: ix.weighted_rms_az_mps2,
+        switches_per_s: busiest as f64 / duration,
+        inversion_openings: openings.0,
+        other_openings: openings.1,
+    })
+}
+
+/// The largest |roll| at instants the car has been straight for [`SETTLE_SECS`].
+#[derive(Debug, Default)]
+struct ResidualLean {
+    straight_since_s: Option<f64>,
+    max_rad: Option<f64>,
+}
+
+impl ResidualLean {
+    fn sample(&mut self, r: &StepRecord) {
+        let straight = r.steering_wheel_rad.abs() <= CENTRED_WHEEL_DEG.to_radians()
+            && r.ay_mps2.abs() < STRAIGHT_AY_MPS2;
+        if !straight {
+            self.straight_since_s = None;
+            return;
+        }
+        let since = *self.straight_since_s.get_or_insert(r.time_s);
+        if r.time_s - since >= SETTLE_SECS - 1e-9 {
+            let lean = r.roll_rad.abs();
+            self.max_rad = Some(self.max_rad.map_or(lean, |m: f64| m.max(lean)));
+        }
+    }
+}
+
+/// The figures that are normalized, with how to read each off a row.
+type Metric = (&'static str, fn(&SuiteMetrics) -> Option<f64>);
+
+/// Normalized figures: (column name, value).
+const NORMALIZED: [Metric; 6] = [
+    ("peak_roll", |m| Some(m.peak_roll_deg)),
+    ("j_roll", |m| m.j_roll_deg),
+    ("peak_pitch", |m| Some(m.peak_pitch_deg)),
+    ("wk_rms", |m| m.wk_rms_mps2),
+    ("j_z", |m| m.j_z_mps2),
+    ("max_kick", |m| Some(m.max_kick_n)),
+];
+
+/// `value / reference`, where both exist and the reference is not 0.
+fn ratio(value: Option<f64>, reference: Option<f64>) -> Option<f64> {
+    match (value, reference) {
+        (Some(v), Some(r)) if r.abs() > 1e-12 && v.is_finite() => Some(v / r),
+        _ => None,
+    }
+}
+
+/// The row of `strategy` on the scenario of `row`.
+fn reference<'a>(rows: &'a [SuiteRow], row: &SuiteRow, strategy: &str) -> Option<&'a SuiteRow> {
+    rows.iter()
+        .find(|r| r.scenario == row.scenario && r.strategy == strategy && r.status == "ok")
+}
+
+fn num(x: Option<f64>) -> String {
+    x.map_or_else(String::new, |v| format!("{v}"))
+}
+
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_owned()
+    }
+}
+
+/// The summary as CSV: one row per run, its figures, then each normalized figure by hard
+/// (`_by_hard`) and by basic (`_by_basic`), empty where either is missing.
+pub fn to_csv(rows: &[SuiteRow]) -> String {
+    let mut s = String::from(
+        "scenario,name,strategy,status,peak_roll_deg,peak_pitch_deg,j_roll_deg,j_pitch_deg,\
+         residual_lean_deg,max_kick_n,j_z_mps2,j_z_front_mps2,j_z_rear_mps2,wk_rms_mps2,\
+         switches_per_s,inversion_openings,other_openings",
+    );
+    for reference in ["hard", "basic"] {
+        for (name, _) in NORMALIZED {
+            s.push_str(&format!(",{name}_by_{reference}"));
+        }
+    }
+    s.push('\n');
+    for r in rows {
+        let m = &r.metrics;
+        let ok = r.status == "ok";
+        let v = |x: f64| if ok { format!("{x}") } else { String::new() };
+        let o = |x: Option<f64>| if ok { num(x) } else { String::new() };
+        let fields = [
+            csv_field(&r.scenario),
+            csv_field(&r.name),
+            csv_field(&r.strategy),
+            csv_field(&r.status),
+            v(m.peak_roll_deg),
+            v(m.peak_pitch_deg),
+            o(m.j_roll_deg),
+            o(m.j_pitch_deg),
+            o(m.residual_lean_deg),
+            v(m.max_kick_n),
+            o(m.j_z_mps2),
+            o(m.j_z_front_mps2),
+            o(m.j_z_rear_mps2),
+            o(m.wk_rms_mps2),
+            v(m.switches_per_s),
+            if ok {
+                m.inversion_openings.to_string()
+            } else {
+                String::new()
+            },
+            if ok {
+                m.other_openings.to_string()
+            } else {
+                String::new()
+            },
+        ];
+        s.push_str(&fields.join(","));
+        for strategy in ["hard", "basic"] {
+            let reference = reference(rows, r, strategy);
+            for (_, get) in NORMALIZED {
+                let x = if ok {
+                    ratio(get(m), reference.and_then(|h| get(&h.metrics)))
+                } else {
+                    None
+                };
+                s.push(',');
+                s.push_str(&num(x));
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The summary as a Markdown table: the figures most read, normalized by hard and basic.
+pub fn to_markdown(suite: &Suite, rows: &[SuiteRow]) -> String {
+    let mut s = format!(
+        "# Suite `{}`\n\n{}\n\n",
+        suite.name,
+        suite.description.trim()
+    );
+    s.push_str(
+        "| scenario | strategy | peak roll [°] | /hard | /basic | J_roll /hard | residual lean [°] | max kick [N] | Wk rms /basic | J_z /basic | switches/s |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    let f = |x: Option<f64>, digits: usize| {
+        x.map_or_else(|| "–".to_owned(), |v| format!("{v:.digits$}"))
+    };
+    for r in rows {
+        if r.status != "ok" {
+            s.push_str(&format!(
+                "| {} | {} | {} |\n",
+                r.name_or_path(),
+                r.strategy,
+                r.status.replace('|', "\\|")
+            ));
+            continue;
+        }
+        let m = &r.metrics;
+        let hard = reference(rows, r, "hard").map(|h| h.metrics);
+        let basic = reference(rows, r, "basic").map(|h| h.metrics);
+        s.push_str(&format!(
+            "| {} | {} | {:.2} | {} | {} | {} | {} | {:.0} | {} | {} | {:.2} |\n",
+            r.name_or_path(),
+            r.strategy,
+            m.peak_roll_deg,
+            f(
+                ratio(Some(m.peak_roll_deg), hard.map(|h| h.peak_roll_deg)),
+                3
+            ),
+            f(
+                ratio(Some(m.peak_roll_deg), basic.map(|h| h.peak_roll_deg)),
+                3
+            ),
+            f(ratio(m.j_roll_deg, hard.and_then(|h| h.j_roll_deg)), 3),
+            f(m.residual_lean_deg, 2),
+            m.max_kick_n,
+            f(ratio(m.wk_rms_mps2, basic.and_then(|h| h.wk_rms_mps2)), 3),
+            f(ratio(m.j_z_mps2, basic.and_then(|h| h.j_z_mps2)), 3),
+            m.switches_per_s,
+        ));
+    }
+    s
+}
+
+impl SuiteRow {
+    fn name_or_path(&self) -> &str {
+        if self.name.is_empty() {
+            &self.scenario
+        } else {
+            &self.name
+        }
+    }
+}
+
+/// The heatmap of one figure normalized by `reference`: scenarios × strategies.
+fn heatmap_values(
+    rows: &[SuiteRow],
+    strategies: &[String],
+    scenarios: &[String],
+    get: fn(&SuiteMetrics) -> Option<f64>,
+    reference: &str,
+) -> Vec<Vec<Option<f64>>> {
+    scenarios
+        .iter()
+        .map(|scenario| {
+            strategies
+                .iter()
+                .map(|strategy| {
+                    let row = rows.iter().find(|r| {
+                        &r.scenario == scenario && &r.strategy == strategy && r.status == "ok"
+                    })?;
+                    let base = reference_row(rows, scenario, reference)?;
+                    ratio(get(&row.metrics), get(&base.metrics))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn reference_row<'a>(rows: &'a [SuiteRow], scenario: &str, strategy: &str) -> Option<&'a SuiteRow> {
+    rows.iter()
+        .find(|r| r.scenario == scenario && r.strategy == strategy && r.status == "ok")
+}
+
+/// Writes `summary.csv`, `summary.json`, `summary.md`, `heatmap-roll.{png,svg}` (peak |roll|
+/// by hard) and `heatmap-comfort.{png,svg}` (Wk rms by basic) into `out`, all moved into
+/// place together (or none). Returns the files written.
+pub fn write(
+    out: &Path,
+    suite: &Suite,
+    strategies: &[String],
+    rows: &[SuiteRow],
+) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let json = serde_json::to_string_pretty(rows).map_err(|e| e.to_string())? + "\n";
+    let files = vec![
+        ("summary.csv", to_csv(rows)),
+        ("summary.json", json),
+        ("summary.md", to_markdown(suite, rows)),
+    ];
+    let mut written = crate::batch::write_files(out, &files, Vec::new())?;
+    let scenarios: Vec<String> = suite
+        .scenarios
+        .iter()
+        .map(|(p, _)| p.display().to_string())
+        .collect();
+    let labels: Vec<String> = scenarios
+        .iter()
+        .map(|s| {
+            rows.iter()
+                .find(|r| &r.scenario == s && !r.name.is_empty())
+                .map_or_else(|| s.clone(), |r| r.name.clone())
+        })
+        .collect();
+    // (file stem, what the cells hold, the figure, the reference strategy)
+    type Map = (
+        &'static str,
+        &'static str,
+        fn(&SuiteMetrics) -> Option<f64>,
+        &'static str,
+    );
+    let maps: [Map; 2] = [
+        (
+            "heatmap-roll",
+            "peak |roll| / hard",
+            |m| Some(m.peak_roll_deg),
+            "hard",
+        ),
+        (
+            "heatmap-comfort",
+            "Wk rms of a_z / basic",
+            |m| m.wk_rms_mps2,
+            "basic",
+        ),
+    ];
+    for (stem, metric, get, reference) in maps {
+        let values = heatmap_values(rows, strategies, &scenarios, get, reference);
+        let png = out.join(format!("{stem}.png"));
+        let svg = out.join(format!("{stem}.svg"));
+        let title = format!("{}: {metric}", suite.name);
+        airride_report::heatmap::write_heatmap(
+            &airride_report::heatmap::Heatmap {
+                title: &title,
+                metric,
+                rows: &labels,
+                columns: strategies,
+                values: &values,
+            },
+            &png,
+            &svg,
+        )
+        .map_err(|e| e.to_string())?;
+        written.push(png);
+        written.push(svg);
+    }
+    Ok(written)
+}

@@ -1,0 +1,104 @@
+//! `airride suite` through the library: the same rows whatever the number of threads, the
+//! figures normalized by the right reference, and suite-file errors that name the field.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use airride_cli::suite::{self, Suite};
+use airride_sim::Registry;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("airride-suite-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn write_suite(dir: &Path, body: &str) -> PathBuf {
+    let file = dir.join("suite.toml");
+    std::fs::write(&file, body).unwrap();
+    file
+}
+
+#[test]
+fn one_or_two_threads_give_the_same_summary() {
+    let dir = temp_dir("jobs");
+    let scenarios = root().join("scenarios");
+    let file = write_suite(
+        &dir,
+        &format!(
+            "name = \"small\"\nvalves = [\"hard\", \"basic\", \"multichamber\"]\n\
+             [[scenario]]\npath = \"{}\"\n[[scenario]]\npath = \"{}\"\n",
+            scenarios.join("bump.toml").display(),
+            scenarios.join("step-steer.toml").display()
+        ),
+    );
+    let suite = Suite::load(&file).expect("loads");
+    let registry = Arc::new(Registry::bundled());
+    let one = suite::run(&suite, &suite.valves, &registry, 1, &|_, _| {});
+    let two = suite::run(&suite, &suite.valves, &registry, 2, &|_, _| {});
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(one.len(), 6);
+    assert!(one.iter().all(|r| r.status == "ok"), "{one:?}");
+    assert_eq!(suite::to_csv(&one), suite::to_csv(&two));
+    // The hard car normalized by itself is 1 wherever the figure exists.
+    let csv = suite::to_csv(&one);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "peak_roll_by_hard")
+        .unwrap();
+    for line in csv.lines().skip(1).filter(|l| l.contains(",hard,")) {
+        assert_eq!(line.split(',').nth(col), Some("1"), "{line}");
+    }
+}
+
+#[test]
+fn suite_file_errors_name_the_file_and_the_field() {
+    let dir = temp_dir("errors");
+    let file = write_suite(
+        &dir,
+        "name = \"x\"\n[[scenario]]\npath = \"nowhere.toml\"\n",
+    );
+    let e = Suite::load(&file).unwrap_err();
+    assert!(
+        e.contains("scenario[0].path") && e.contains("suite.toml"),
+        "{e}"
+    );
+    let file = write_suite(&dir, "name = \"x\"\nscenarios = []\n");
+    let e = Suite::load(&file).unwrap_err();
+    assert!(e.contains("scenarios"), "{e}");
+    let bump = root().join("scenarios/bump.toml");
+    let file = write_suite(
+        &dir,
+        &format!(
+            "name = \"x\"\n[[scenario]]\npath = \"{0}\"\n[[scenario]]\npath = \"{0}\"\n",
+            bump.display()
+        ),
+    );
+    let e = Suite::load(&file).unwrap_err();
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(e.contains("listed twice"), "{e}");
+}
+
+#[test]
+fn the_bundled_suites_load() {
+    for file in ["suites/handling.toml", "holdout/holdout.toml"] {
+        let suite = Suite::load(&root().join(file)).expect(file);
+        assert!(suite.scenarios.len() >= 6, "{file}");
+    }
+    let handling = Suite::load(&root().join("suites/handling.toml")).unwrap();
+    assert!(handling.scenarios.len() >= 16);
+    // The holdout set is apart from the suite: no scenario in both.
+    let holdout = Suite::load(&root().join("holdout/holdout.toml")).unwrap();
+    for (p, _) in &holdout.scenarios {
+        assert!(
+            !handling.scenarios.iter().any(|(q, _)| q == p),
+            "{} is in the suite and the holdout set",
+            p.display()
+        );
+    }
+}
