@@ -176,6 +176,9 @@ enum Command {
         /// Valve strategies (comma-separated); default: the suite's `valves`, else every one.
         #[arg(long, value_delimiter = ',', value_name = "STRATEGY,...")]
         valves: Vec<String>,
+        /// Overrides applied to every run, as for `run --set` (`controller.t1_n=250`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
         /// Threads (default: all cores).
         #[arg(long)]
         jobs: Option<usize>,
@@ -240,11 +243,19 @@ fn with_allowed(mut overrides: Vec<String>, allow: &[Allow]) -> Vec<String> {
 fn run_suite(
     path: &std::path::Path,
     valves: Vec<String>,
+    overrides: &[String],
     jobs: Option<usize>,
     out: &std::path::Path,
 ) -> ExitCode {
     use airride_cli::suite::{self, Suite};
     let registry = Arc::new(Registry::bundled());
+    let overrides = match parse_overrides(overrides) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
     let suite = match Suite::load(path) {
         Ok(s) => s,
         Err(e) => {
@@ -265,11 +276,12 @@ fn run_suite(
     }
     // Every scenario compiles with every strategy before the first run.
     for (scenario, _) in &suite.scenarios {
-        let checked = RunModel::load_in(scenario, &[], Arc::clone(&registry)).and_then(|m| {
-            strategies
-                .iter()
-                .try_for_each(|s| m.with_valves(s).map(drop))
-        });
+        let checked =
+            RunModel::load_in(scenario, &overrides, Arc::clone(&registry)).and_then(|m| {
+                strategies
+                    .iter()
+                    .try_for_each(|s| m.with_valves(s).map(drop))
+            });
         if let Err(e) = checked {
             eprintln!("error: {e} (in suite {})", path.display());
             return ExitCode::from(2);
@@ -285,9 +297,14 @@ fn run_suite(
         "{bar:40} {pos}/{len} runs ({elapsed}, {eta} left)",
     );
     let started = Instant::now();
-    let rows = suite::run(&suite, &strategies, &registry, jobs, &|done, _| {
-        bar.set_position(done as u64)
-    });
+    let rows = suite::run(
+        &suite,
+        &strategies,
+        &overrides,
+        &registry,
+        jobs,
+        &|done, _| bar.set_position(done as u64),
+    );
     bar.finish_and_clear();
     if let Some(signal) = airride_cli::interrupt::requested() {
         eprintln!("interrupted: no summary written");
@@ -469,9 +486,10 @@ fn main() -> ExitCode {
         Command::Suite {
             suite,
             valves,
+            overrides,
             jobs,
             out,
-        } => run_suite(&suite, valves, jobs, &out),
+        } => run_suite(&suite, valves, &overrides, jobs, &out),
         Command::Strategies { json } => strategies(&Registry::bundled(), json),
         Command::Check { files } => check(files),
         Command::Compare {

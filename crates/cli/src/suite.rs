@@ -165,11 +165,13 @@ pub struct SuiteRow {
 }
 
 /// Runs every scenario of `suite` with every strategy of `strategies` (registered in
-/// `registry`) on `jobs` threads; rows in scenario-then-strategy order, whatever `jobs`.
-/// `progress(done, total)` is called after each run.
+/// `registry`) on `jobs` threads, each with the `key=value` `overrides` (as `run --set`); rows
+/// in scenario-then-strategy order, whatever `jobs`. `progress(done, total)` is called after
+/// each run.
 pub fn run(
     suite: &Suite,
     strategies: &[String],
+    overrides: &[(String, String)],
     registry: &Arc<Registry>,
     jobs: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
@@ -193,7 +195,7 @@ pub fn run(
                     let Some(&(scenario, strategy)) = combos.get(i) else {
                         break;
                     };
-                    let row = run_one(scenario, strategy, registry);
+                    let row = run_one(scenario, strategy, overrides, registry);
                     slots.lock().expect("no worker panics holding the lock")[i] = Some(row);
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1, combos.len());
                 }
@@ -216,8 +218,13 @@ pub fn run(
         .collect()
 }
 
-/// One scenario with one strategy.
-pub fn run_one(scenario: &Path, strategy: &str, registry: &Arc<Registry>) -> SuiteRow {
+/// One scenario with one strategy and the `overrides`.
+pub fn run_one(
+    scenario: &Path,
+    strategy: &str,
+    overrides: &[(String, String)],
+    registry: &Arc<Registry>,
+) -> SuiteRow {
     let mut row = SuiteRow {
         scenario: scenario.display().to_string(),
         name: String::new(),
@@ -225,7 +232,7 @@ pub fn run_one(scenario: &Path, strategy: &str, registry: &Arc<Registry>) -> Sui
         status: "ok".to_owned(),
         metrics: SuiteMetrics::default(),
     };
-    let model = RunModel::load_in(scenario, &[], Arc::clone(registry))
+    let model = RunModel::load_in(scenario, overrides, Arc::clone(registry))
         .and_then(|m| m.with_valves(strategy));
     let model = match model {
         Ok(m) => Arc::new(m),

@@ -38,8 +38,8 @@ fn one_or_two_threads_give_the_same_summary() {
     );
     let suite = Suite::load(&file).expect("loads");
     let registry = Arc::new(Registry::bundled());
-    let one = suite::run(&suite, &suite.valves, &registry, 1, &|_, _| {});
-    let two = suite::run(&suite, &suite.valves, &registry, 2, &|_, _| {});
+    let one = suite::run(&suite, &suite.valves, &[], &registry, 1, &|_, _| {});
+    let two = suite::run(&suite, &suite.valves, &[], &registry, 2, &|_, _| {});
     std::fs::remove_dir_all(&dir).ok();
     assert_eq!(one.len(), 6);
     assert!(one.iter().all(|r| r.status == "ok"), "{one:?}");

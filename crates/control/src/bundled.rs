@@ -184,6 +184,25 @@ const MULTICHAMBER_FIELDS: &[Field<MultichamberParams>] = &[
         stroke_timed_reclose,
         "an inversion opening re-closes by the stroke, not the dwell"
     ),
+    flag!(
+        kick_free_two_sided,
+        "open only at |z − z_c| ≤ tol, not at any stroke past z_c"
+    ),
+    number!(
+        kick_rate_n_per_m,
+        "N/m",
+        "the ECU's kick per metre of |z − z_c| (k_hard − k_soft)"
+    ),
+    number!(
+        kick_cap_n,
+        "N",
+        "largest predicted kick of an inversion or backup opening"
+    ),
+    number!(
+        lead_refractory_secs,
+        "s",
+        "the steering lead is deaf this long after a re-close"
+    ),
 ];
 
 /// `soft` (every valve open) or `hard` (every valve closed), whatever the car does.

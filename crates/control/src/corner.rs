@@ -187,6 +187,8 @@ pub struct CornerState {
     pub(crate) inversion_armed: bool,
     /// An inversion seen while the dwell was running (inv_pending), with its source.
     pub(crate) inversion_pending: Option<OpenReason>,
+    /// When the pending inversion was first seen (its kick-capped wait expires).
+    pub(crate) pending_since_s: Option<f64>,
     /// Why the valve is open in INV_OPEN.
     pub(crate) inversion_reason: Option<OpenReason>,
     /// Time of a committed re-close whose new manoeuvre has not arrived yet (the load has not
@@ -208,6 +210,7 @@ impl CornerState {
             wait_since_s: None,
             inversion_armed: false,
             inversion_pending: None,
+            pending_since_s: None,
             inversion_reason: None,
             committed_since_s: None,
             lead_armed: false,

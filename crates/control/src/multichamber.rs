@@ -123,6 +123,22 @@ pub struct MultichamberParams {
     /// Stroke-timed re-close after an inversion opening (proposal) instead of #7/#8.
     /// Default off.
     pub stroke_timed_reclose: bool,
+    /// Two-sided kick-free test (proposal): WAIT_OPEN opens only at `|z − z_c| ≤ tol`, not at
+    /// any stroke past z_c (`s_c·(z − z_c) ≤ tol`), which accepts an overshoot of any size and
+    /// its kick. Default off.
+    pub kick_free_two_sided: bool,
+    /// The ECU's calibration of the kick: the spring-force jump per metre between the stroke
+    /// and z_c at an opening, ≈ k_hard − k_soft [N/m]. Default 45 000 N/m (the bundled
+    /// spring). Read only with a finite `kick_cap_n`.
+    pub kick_rate_n_per_m: f64,
+    /// Largest predicted kick `kick_rate·|z − z_c|` of an inversion opening or of a backup
+    /// opening \[N\] (proposal): a detected inversion waits (pending) until the stroke makes it
+    /// so small, for at most `backup_secs`, else the corner stays closed; the backup timer
+    /// opens only under it. Default ∞ (no cap).
+    pub kick_cap_n: f64,
+    /// After an inversion re-close, the steering lead is deaf this long \[s\] (proposal): a
+    /// slalom faster than the car's response does not switch at every reversal. Default 0.
+    pub lead_refractory_secs: f64,
 }
 
 impl Default for MultichamberParams {
@@ -158,6 +174,10 @@ impl MultichamberParams {
             steering_lead_min_angle_rad: 0.0,
             lead_reclose: false,
             stroke_timed_reclose: false,
+            kick_free_two_sided: false,
+            kick_rate_n_per_m: 45_000.0,
+            kick_cap_n: f64::INFINITY,
+            lead_refractory_secs: 0.0,
         }
     }
 
@@ -207,6 +227,15 @@ impl MultichamberParams {
             "steering_lead_min_rate_radps",
             self.steering_lead_min_rate_radps,
         )?;
+        positive("kick_rate_n_per_m", self.kick_rate_n_per_m)?;
+        if !(self.kick_cap_n > 0.0) {
+            return Err(ControlError::parameter(
+                "kick_cap_n",
+                self.kick_cap_n,
+                "must be > 0 (inf: no cap)",
+            ));
+        }
+        non_negative("lead_refractory_secs", self.lead_refractory_secs)?;
         // Named and valued as in `[controller]`, in degrees.
         non_negative(
             "steering_lead_min_angle_deg",
@@ -234,6 +263,14 @@ impl MultichamberParams {
     }
 }
 
+impl MultichamberParams {
+    /// Whether opening at `stroke_m` after closing at `k` keeps the predicted kick under the cap.
+    fn kick_within_cap(&self, k: &Closing, stroke_m: f64) -> bool {
+        self.kick_cap_n.is_infinite()
+            || self.kick_rate_n_per_m * (stroke_m - k.stroke_m).abs() <= self.kick_cap_n
+    }
+}
+
 fn sign_of(x: f64) -> f64 {
     if x >= 0.0 { 1.0 } else { -1.0 }
 }
@@ -256,7 +293,11 @@ pub(crate) fn step(
     if agreement > 0.0 {
         c.inversion_armed = true;
     }
-    let lead = p.lead_seen(closing_sign, s);
+    let refractory = p.lead_refractory_secs > 0.0
+        && c.mode == CornerMode::Hard
+        && c.last_switch_s
+            .is_some_and(|ts| t - ts < p.lead_refractory_secs - TIME_SLACK_SECS);
+    let lead = p.lead_seen(closing_sign, s) && !refractory;
     if !lead {
         c.lead_armed = true;
     }
@@ -296,10 +337,21 @@ pub(crate) fn step(
                     }
                 });
                 if let Some(reason) = detected {
-                    if !dwell_ok {
+                    let since = *c.pending_since_s.get_or_insert(t);
+                    if !dwell_ok || !p.kick_within_cap(&k, s.stroke_m) {
+                        if t - since >= p.backup_secs - TIME_SLACK_SECS && dwell_ok {
+                            // The stroke never came within the kick cap: no re-referencing
+                            // for this inversion; the corner stays closed, as a hard one.
+                            c.inversion_pending = None;
+                            c.pending_since_s = None;
+                            c.inversion_armed = false;
+                            c.lead_armed = false;
+                            return None;
+                        }
                         c.inversion_pending = Some(reason);
                         return None;
                     }
+                    c.pending_since_s = None;
                     c.open(t, CornerMode::InvOpen);
                     c.inversion_reason = Some(reason);
                     c.inversion_armed = false;
@@ -342,10 +394,16 @@ pub(crate) fn step(
                 return None;
             }
             // #6
-            let kick_ok = !p.kick_avoidance || k.kick_free(s.stroke_m, p.kick_tolerance_m);
+            let kick_ok = !p.kick_avoidance
+                || if p.kick_free_two_sided {
+                    (s.stroke_m - k.stroke_m).abs() <= p.kick_tolerance_m
+                } else {
+                    k.kick_free(s.stroke_m, p.kick_tolerance_m)
+                };
             let backup = c
                 .wait_since_s
-                .is_none_or(|t_w| t - t_w >= p.backup_secs - TIME_SLACK_SECS);
+                .is_none_or(|t_w| t - t_w >= p.backup_secs - TIME_SLACK_SECS)
+                && p.kick_within_cap(&k, s.stroke_m);
             if dwell_ok && (kick_ok || backup) {
                 c.open(t, CornerMode::Soft);
                 let reason = if kick_ok {
@@ -368,6 +426,7 @@ pub(crate) fn step(
                 c.close(t, s.stroke_m, -old_sign);
                 c.inversion_armed = false;
                 c.inversion_pending = None;
+                c.pending_since_s = None;
                 c.inversion_reason = None;
                 c.lead_armed = false;
                 c.committed_since_s = Some(t);
@@ -415,6 +474,7 @@ fn close(p: &MultichamberParams, c: &mut CornerState, s: &CornerSignals, disagre
     let k: Closing = c.close(s.time_s, s.stroke_m, s.fast_n);
     c.inversion_armed = !disagree;
     c.inversion_pending = None;
+    c.pending_since_s = None;
     c.lead_armed = !p.lead_seen(Some(k.sign), s);
 }
 
@@ -444,6 +504,77 @@ mod tests {
             Some(ValveEvent::Closed(CloseReason::LoadAboveThreshold))
         );
         c
+    }
+
+    #[test]
+    fn the_two_sided_kick_free_test_refuses_an_overshoot() {
+        // Closed at +7 mm by a compressing load; the release overshoots to −10 mm: 17 mm from
+        // z_c, a ~770 N kick. The one-sided test opens there, the two-sided one waits.
+        for (two_sided, expected) in [(false, Some(OpenReason::KickFree)), (true, None)] {
+            let p = MultichamberParams {
+                kick_free_two_sided: two_sided,
+                ..MultichamberParams::paper()
+            };
+            let mut c = closed_at(0.007, 400.0);
+            assert_eq!(step(&p, &mut c, &signals(1.0, 100.0, 300.0, 0.012)), None);
+            let ev = step(&p, &mut c, &signals(1.001, 100.0, 300.0, -0.010));
+            assert_eq!(
+                ev,
+                expected.map(ValveEvent::Opened),
+                "two-sided {two_sided}"
+            );
+            if two_sided {
+                // Back within tol = 2 mm of z_c: kick-free.
+                let ev = step(&p, &mut c, &signals(1.002, 100.0, 300.0, 0.0085));
+                assert_eq!(ev, Some(ValveEvent::Opened(OpenReason::KickFree)));
+            }
+        }
+    }
+
+    #[test]
+    fn the_kick_cap_postpones_an_inversion_opening_until_the_stroke_allows_it() {
+        // Cap 450 N at 45 N/mm: |z − z_c| ≤ 10 mm.
+        let p = MultichamberParams {
+            kick_cap_n: 450.0,
+            ..MultichamberParams::paper()
+        };
+        let mut c = closed_at(0.0, 400.0);
+        // The paper's inversion (F_fast −400 N against F_slow +300 N) at 20 mm: 900 N, waits.
+        assert_eq!(step(&p, &mut c, &signals(1.0, -400.0, 300.0, 0.020)), None);
+        assert_eq!(c.mode(), CornerMode::Hard);
+        assert_eq!(step(&p, &mut c, &signals(1.1, -400.0, 300.0, 0.011)), None);
+        // 8 mm: 360 N, opens, still as the inversion.
+        assert_eq!(
+            step(&p, &mut c, &signals(1.2, -400.0, 300.0, 0.008)),
+            Some(ValveEvent::Opened(OpenReason::Inversion))
+        );
+        // Without coming within the cap for backup_secs (0.5 s), the corner stays closed.
+        let mut c = closed_at(0.0, 400.0);
+        for i in 0..=6 {
+            let t = 1.0 + 0.1 * f64::from(i);
+            assert_eq!(step(&p, &mut c, &signals(t, -400.0, 300.0, 0.020)), None);
+        }
+        assert_eq!(step(&p, &mut c, &signals(1.7, -400.0, 300.0, 0.005)), None);
+        assert_eq!(c.mode(), CornerMode::Hard);
+    }
+
+    #[test]
+    fn the_lead_is_deaf_for_its_refractory_time_after_a_switch() {
+        let p = MultichamberParams {
+            steering_lead: true,
+            lead_refractory_secs: 0.4,
+            ..MultichamberParams::paper()
+        };
+        let mut c = closed_at(0.0, 400.0);
+        let lead = |t: f64| CornerSignals {
+            lead_radps: -5.0,
+            ..signals(t, 400.0, 400.0, 0.0)
+        };
+        assert_eq!(step(&p, &mut c, &lead(0.2)), None);
+        assert_eq!(
+            step(&p, &mut c, &lead(0.45)),
+            Some(ValveEvent::Opened(OpenReason::SteeringLead))
+        );
     }
 
     #[test]

@@ -52,6 +52,7 @@ pub const CORNER_SIGNALS: &[Signal<CornerRecord>] = &[
     signal("p_aux_pa", |c| c.p_aux_pa),
     signal("valve_open", |c| if c.valve_open { 1.0 } else { 0.0 }),
     signal("kick_force_n", |c| c.kick_force_n),
+    signal("kick_felt_n", |c| c.kick_felt_n),
     signal("load_transfer_n", |c| c.load_transfer_n),
     signal("controller_state", |c| f64::from(c.controller_state)),
     signal("tire_fx_n", |c| c.tire_fx_n),

@@ -23,6 +23,10 @@ use crate::record::StepRecord;
 /// Shortest interval that counts as a held phase [s].
 pub const MIN_HELD_PHASE_SECS: f64 = 1.0;
 
+/// Slack on a held phase's length [s]: record times are sums of steps in floating point, so a
+/// phase of exactly [`MIN_HELD_PHASE_SECS`] can measure 0.999 999 999 999 999 6 s; it counts.
+pub const HELD_PHASE_SLACK_SECS: f64 = 1e-9;
+
 /// One corner's valve activity.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CornerSwitches {
@@ -74,7 +78,7 @@ pub fn held_phases(
         let ends = i == signal.len() || (signal[i] - signal[start]).abs() > tolerance;
         if ends {
             let (t0, t1) = (times[start], times[i - 1]);
-            if signal[start].abs() > tolerance && t1 - t0 >= min_secs {
+            if signal[start].abs() > tolerance && t1 - t0 >= min_secs - HELD_PHASE_SLACK_SECS {
                 phases.push((t0, t1));
             }
             start = i;
@@ -217,7 +221,9 @@ impl HeldPhases {
     fn close(&mut self, e: usize, dt: f64) {
         if let Some((_, value, t0)) = self.start.take() {
             let t1 = self.last_time_s;
-            if value.abs() > INPUT_TOLERANCE && t1 - t0 >= MIN_HELD_PHASE_SECS {
+            if value.abs() > INPUT_TOLERANCE
+                && t1 - t0 >= MIN_HELD_PHASE_SECS - HELD_PHASE_SLACK_SECS
+            {
                 // The steady window: the last half of the phase, at least 0.5 s.
                 let width = (0.5 * (t1 - t0)).max(0.5);
                 let first = first_sample_at(t1 - width, dt);
@@ -306,6 +312,9 @@ pub struct IndexAccumulator {
     samples: usize,
     t0: f64,
     steering: HeldPhases,
+    /// Whether the steering wheel is the driver's script (open loop): only then do its held
+    /// phases make J_roll.
+    steering_scripted: bool,
     braking: HeldPhases,
     valves: PerCorner<ValveHistory>,
     opened: bool,
@@ -320,6 +329,14 @@ pub struct IndexAccumulator {
 }
 
 impl IndexAccumulator {
+    /// For a driver that steers in closed loop (following a path): its steering wheel is
+    /// never held by script, so its near-constant stretches are no held phases and give no
+    /// J_roll (they would differ from one valve strategy to the next).
+    pub fn with_closed_loop_steering(mut self) -> Self {
+        self.steering_scripted = false;
+        self
+    }
+
     /// An accumulator for a run recorded at every step of `dt` [s].
     pub fn new(dt: f64) -> Self {
         Self {
@@ -327,6 +344,7 @@ impl IndexAccumulator {
             samples: 0,
             t0: 0.0,
             steering: HeldPhases::new(),
+            steering_scripted: true,
             braking: HeldPhases::new(),
             valves: PerCorner::default(),
             opened: false,
@@ -406,7 +424,9 @@ impl IndexAccumulator {
             return out;
         }
         let (last, dt) = (self.samples - 1, self.dt);
-        if let Some((j, n)) = self.steering.finish(last, dt) {
+        if let Some((j, n)) = self.steering.finish(last, dt)
+            && self.steering_scripted
+        {
             out.j_roll_rad = Some(j);
             out.roll_phases = n;
         }

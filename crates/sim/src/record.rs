@@ -28,9 +28,16 @@ pub struct CornerRecord {
     /// The controller's state code (0 soft, 1 hard, 2 waiting to open, 3 open for an
     /// inversion).
     pub controller_state: u8,
-    /// Kick force [N] on the step the valve opened: the spring-force jump the opening causes
-    /// (force on the equalised map minus the force before); 0 on every other step.
+    /// The equalised kick [N] of an opening: the spring-force jump once the chambers have
+    /// equalised (30–50 ms later), at the stroke of the opening (force on the equalised map
+    /// minus the force before). On the first recorded step at or after the opening (the step
+    /// itself with `every_steps` = 1); 0 elsewhere.
     pub kick_force_n: f64,
+    /// The kick felt 20 ms after the opening \[N\]: the spring force then minus the force the
+    /// spring would have at that stroke had it stayed closed (the part of the equalised kick
+    /// the 8 mm valve has let through by then). On the first recorded step at or after those
+    /// 20 ms; 0 elsewhere.
+    pub kick_felt_n: f64,
     /// Tire force along the wheel heading [N].
     pub tire_fx_n: f64,
     /// Tire force to the wheel's left [N].

@@ -147,6 +147,25 @@ pub struct Simulation {
     steps_done: u64,
     steps_total: u64,
     record: StepRecord,
+    /// Per corner, an opening whose felt kick is still being measured: its time and the
+    /// spring's state just before it (closed).
+    opening: PerCorner<Option<(f64, AirSpringState)>>,
+    /// Per corner, the largest equalised and felt kicks since the last recorded step: a kick
+    /// is reported on the first recorded step at or after it, whatever `every_steps`.
+    kick_pending: PerCorner<(f64, f64)>,
+}
+
+/// How long after an opening its felt kick is measured [s].
+pub const KICK_FELT_WINDOW_SECS: f64 = 0.020;
+
+/// The recording's `every_steps` (1 when every step is recorded).
+fn run_every_steps(run: &RunModel) -> u32 {
+    run.record_every_steps.max(1)
+}
+
+/// The one of `a` and `b` with the larger magnitude.
+fn larger(a: f64, b: f64) -> f64 {
+    if b.abs() > a.abs() { b } else { a }
 }
 
 impl Simulation {
@@ -228,6 +247,8 @@ impl Simulation {
             steps_done: 0,
             steps_total,
             record: StepRecord::default(),
+            opening: PerCorner::default(),
+            kick_pending: PerCorner::default(),
         };
         sim.readings = sim
             .sensors
@@ -343,6 +364,7 @@ impl Simulation {
             let opening = valve_open[c] && !self.springs[c].valve_commanded_open();
             let spring = &vehicle.struts[c].spring;
             if opening {
+                self.opening[c] = Some((self.time_s + dt, self.springs[c]));
                 spring.kick_if_opened_n(&self.springs[c], self.kin.corners[c].stroke_m)
             } else {
                 0.0
@@ -638,6 +660,31 @@ impl Simulation {
         let az_front = (vz_front - self.axle_vz_prev[0]) / dt;
         let az_rear = (vz_rear - self.axle_vz_prev[1]) / dt;
         self.axle_vz_prev = [vz_front, vz_rear];
+        // Kicks: the equalised one at the opening; the felt one, the spring force
+        // KICK_FELT_WINDOW_SECS after it minus the force the spring would have at that stroke
+        // had it stayed closed. Both held until a recorded step.
+        let recorded = self
+            .steps_done
+            .is_multiple_of(u64::from(run_every_steps(&self.run)));
+        let mut kick_out = PerCorner::<(f64, f64)>::default();
+        for c in Corner::ALL {
+            let mut felt = 0.0;
+            if let Some((t_open, closed)) = self.opening[c]
+                && self.time_s - t_open >= KICK_FELT_WINDOW_SECS - 1e-9
+            {
+                let spring = &vehicle.struts[c].spring;
+                felt = struts[c].spring_n - spring.force_n(&closed, k.corners[c].stroke_m);
+                self.opening[c] = None;
+            }
+            let (eq, fe) = self.kick_pending[c];
+            let pending = (larger(eq, kicks[c]), larger(fe, felt));
+            if recorded {
+                kick_out[c] = pending;
+                self.kick_pending[c] = (0.0, 0.0);
+            } else {
+                self.kick_pending[c] = pending;
+            }
+        }
         let corners = PerCorner::from_fn(|c| {
             let kc = &k.corners[c];
             let spring = &vehicle.struts[c].spring;
@@ -654,7 +701,8 @@ impl Simulation {
                 valve_open: reports[c.index()].valve_open,
                 load_transfer_n: reports[c.index()].load_transfer_fast_n,
                 controller_state: reports[c.index()].state.code(),
-                kick_force_n: kicks[c],
+                kick_force_n: kick_out[c].0,
+                kick_felt_n: kick_out[c].1,
                 tire_fx_n: tire.forces.fx_n,
                 tire_fy_n: tire.forces.fy_n,
                 tire_fz_n: tire.forces.fz_n,

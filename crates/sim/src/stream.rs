@@ -78,6 +78,10 @@ pub fn run_simulation<E>(
     let model = Arc::clone(sim.run_model());
     let mut summary = Summarizer::new(model.duration_secs);
     let mut indexes = IndexAccumulator::new(model.step_secs);
+    if model.path.is_some() {
+        // A path-following driver steers in closed loop: no held steering phases.
+        indexes = indexes.with_closed_loop_steering();
+    }
     let mut steps = 0_u64;
     let mut stopped_early = false;
     while !sim.is_finished() {

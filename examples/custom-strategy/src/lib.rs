@@ -10,7 +10,7 @@
 //! let registry = Arc::new(custom_strategy::registry());
 //! let suite = Suite::load("suites/handling.toml".as_ref())?;
 //! let strategies = ["hard", "basic", "hard-in-turns"].map(String::from);
-//! let rows = suite::run(&suite, &strategies, &registry, 2, &|_, _| {});
+//! let rows = suite::run(&suite, &strategies, &[], &registry, 2, &|_, _| {});
 //! suite::write("out/custom".as_ref(), &suite, &strategies, &rows)?;
 //! # Ok::<(), String>(())
 //! ```

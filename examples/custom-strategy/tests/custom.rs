@@ -136,7 +136,7 @@ fn the_example_strategy_runs_a_suite_between_the_hard_and_the_basic_car() {
     .unwrap();
     let suite = Suite::load(&file).expect("the suite loads");
     let strategies = ["hard", "basic", "hard-in-turns"].map(String::from);
-    let rows = suite::run(&suite, &strategies, &registry, 2, &|_, _| {});
+    let rows = suite::run(&suite, &strategies, &[], &registry, 2, &|_, _| {});
     let files = suite::write(&dir.join("out"), &suite, &strategies, &rows).expect("written");
     assert!(files.iter().all(|f| f.is_file()));
     std::fs::remove_dir_all(&dir).ok();
