@@ -14,7 +14,8 @@
 //! ```
 //!
 //! The figures of one run ([`SuiteMetrics`]): peak |roll| and |pitch|; J_roll and J_pitch where
-//! held phases exist; the residual lean, the largest |roll| at an instant when the steering
+//! held phases exist; the residual lean, the largest |roll| (low-passed with
+//! [`LEAN_FILTER_SECS`], so that the road's roll is left out) at an instant when the steering
 //! wheel has been within ±[`CENTRED_WHEEL_DEG`] of centre and |a_y| below
 //! [`STRAIGHT_AY_MPS2`] for the [`SETTLE_SECS`] before it; the largest kick; J_z at the CoG and
 //! above each axle; the Wk-weighted rms of a_z; the valve switches per second of the busiest
@@ -36,6 +37,9 @@ pub const CENTRED_WHEEL_DEG: f64 = 1.0;
 pub const STRAIGHT_AY_MPS2: f64 = 0.3;
 /// How long wheel and car must have been straight before the lean is residual [s].
 pub const SETTLE_SECS: f64 = 1.0;
+/// The roll is low-passed with this time constant [s] before it counts as a lean: a lean is
+/// a bias, the road's roll (1–10 Hz) is not.
+pub const LEAN_FILTER_SECS: f64 = 0.25;
 
 /// A suite file as written.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -303,15 +307,25 @@ pub fn measure(model: &Arc<RunModel>) -> Result<SuiteMetrics, String> {
     })
 }
 
-/// The largest |roll| at instants the car has been straight for [`SETTLE_SECS`].
+/// The largest |low-passed roll| at instants the car has been straight for [`SETTLE_SECS`].
 #[derive(Debug, Default)]
 struct ResidualLean {
     straight_since_s: Option<f64>,
     max_rad: Option<f64>,
+    /// The roll through a first-order low-pass of [`LEAN_FILTER_SECS`], and its last time.
+    filtered: Option<(f64, f64)>,
 }
 
 impl ResidualLean {
     fn sample(&mut self, r: &StepRecord) {
+        let roll = match self.filtered {
+            None => r.roll_rad,
+            Some((y, t)) => {
+                let alpha = 1.0 - (-(r.time_s - t) / LEAN_FILTER_SECS).exp();
+                y + alpha * (r.roll_rad - y)
+            }
+        };
+        self.filtered = Some((roll, r.time_s));
         let straight = r.steering_wheel_rad.abs() <= CENTRED_WHEEL_DEG.to_radians()
             && r.ay_mps2.abs() < STRAIGHT_AY_MPS2;
         if !straight {
@@ -320,7 +334,7 @@ impl ResidualLean {
         }
         let since = *self.straight_since_s.get_or_insert(r.time_s);
         if r.time_s - since >= SETTLE_SECS - 1e-9 {
-            let lean = r.roll_rad.abs();
+            let lean = roll.abs();
             self.max_rad = Some(self.max_rad.map_or(lean, |m: f64| m.max(lean)));
         }
     }

@@ -3,12 +3,13 @@
 
 use crate::basic::{self, BasicParams};
 use crate::corner::{CornerMode, CornerReport, CornerSignals, CornerState};
+use crate::corners::Corner;
 use crate::error::ControlError;
 use crate::estimate::{
     DEFAULT_FAST_CUTOFF_HZ, DEFAULT_SLOW_CUTOFF_HZ, EstimateState, LoadTransferEstimate,
     LoadTransferEstimator,
 };
-use crate::geometry::{Corner, EcuGeometry};
+use crate::geometry::EcuGeometry;
 use crate::multichamber::{self, MultichamberParams};
 
 /// What the ECU measures at one step: all the controller ever sees.

@@ -145,6 +145,7 @@ mod basic;
 mod bundled;
 mod controller;
 mod corner;
+mod corners;
 mod error;
 mod estimate;
 mod filter;
@@ -157,13 +158,14 @@ pub use controller::{ControllerKind, ControllerState, EcuInputs, ValveController
 pub use corner::{
     CloseReason, Closing, CornerMode, CornerReport, CornerState, OpenReason, ValveEvent,
 };
+pub use corners::{Corner, PerCorner};
 pub use error::ControlError;
 pub use estimate::{
     DEFAULT_FAST_CUTOFF_HZ, DEFAULT_SLOW_CUTOFF_HZ, EstimateState, LoadTransferEstimate,
     LoadTransferEstimator,
 };
 pub use filter::{LowPass, smoothing_factor};
-pub use geometry::{Corner, EcuGeometry};
+pub use geometry::EcuGeometry;
 pub use multichamber::MultichamberParams;
 pub use strategy::{
     DynStrategy, ParamSpec, ParamValue, Params, Registry, Strategy, StrategyFactory, StrategyInfo,

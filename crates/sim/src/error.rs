@@ -39,8 +39,8 @@ pub enum SimError {
     Diverged {
         /// Simulated time of the step.
         time_s: f64,
-        /// The pipeline stage that produced the value.
-        stage: &'static str,
+        /// The stage of the step that produced the value.
+        stage: crate::simulation::Stage,
         /// The corner, if the quantity belongs to one.
         corner: Option<Corner>,
         /// What went bad.

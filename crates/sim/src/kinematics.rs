@@ -1,4 +1,4 @@
-//! Stage 1, sense: the car's kinematics as rapier leaves them after a step.
+//! The `Sense` stage, kinematics: the car's kinematics as rapier leaves them after a step.
 //!
 //! Link velocities are propagated down the tree from the root's generalized velocity and the
 //! joint rates (rapier's per-body velocities of multibody links lag one substep), with no

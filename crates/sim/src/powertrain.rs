@@ -1,4 +1,5 @@
-//! Stage 6: drive and brake torques per wheel, and the road-wheel steer angles.
+//! The `Apply` stage, powertrain: drive and brake torques per wheel, and the road-wheel steer
+//! angles.
 
 use crate::corner::{Corner, PerCorner};
 use crate::vehicle::{DriveLayout, VehicleModel};

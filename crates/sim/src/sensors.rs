@@ -1,4 +1,5 @@
-//! Stage 2: what a car's ECU can measure. The controller sees these readings and nothing else.
+//! The `Sense` stage, sensors: what a car's ECU can measure. The controller sees these
+//! readings and nothing else.
 //!
 //! * IMU at a point of the chassis: specific force (acceleration minus gravity, what an
 //!   accelerometer reads: +9.81 m/s² up at rest) and angular rate, in chassis axes, with seeded

@@ -43,6 +43,20 @@ pub enum Stage {
 }
 
 impl Stage {
+    /// A stable lower-case name, as in errors and benchmark tables: `driver-and-control`,
+    /// `struts`, `tires`, `apply`, `integrate`, `sense`, `record`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Stage::DriverAndControl => "driver-and-control",
+            Stage::Struts => "struts",
+            Stage::Tires => "tires",
+            Stage::Apply => "apply",
+            Stage::Integrate => "integrate",
+            Stage::Sense => "sense",
+            Stage::Record => "record",
+        }
+    }
+
     /// All stages, in order.
     pub const ALL: [Stage; 7] = [
         Stage::DriverAndControl,
@@ -53,6 +67,12 @@ impl Stage {
         Stage::Sense,
         Stage::Record,
     ];
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// Told when each stage of a step ends.
@@ -494,16 +514,21 @@ impl Simulation {
         let k = &self.kin;
         for (q, v) in [("CoG x", k.cog.x), ("CoG y", k.cog.y), ("CoG z", k.cog.z)] {
             if !v.is_finite() {
-                return Err(bad("integrate", None, q, v));
+                return Err(bad(Stage::Integrate, None, q, v));
             }
         }
         let speed = k.cog_velocity.length();
         if !(speed.is_finite() && speed < 500.0) {
-            return Err(bad("integrate", None, "CoG speed [m/s]", speed));
+            return Err(bad(Stage::Integrate, None, "CoG speed [m/s]", speed));
         }
         let rate = k.chassis_angular_velocity.length();
         if !(rate.is_finite() && rate < 100.0) {
-            return Err(bad("integrate", None, "chassis angular rate [rad/s]", rate));
+            return Err(bad(
+                Stage::Integrate,
+                None,
+                "chassis angular rate [rad/s]",
+                rate,
+            ));
         }
         for c in Corner::ALL {
             let kc = &k.corners[c];
@@ -511,11 +536,11 @@ impl Simulation {
             let margin = 0.05;
             if !(kc.stroke_m.is_finite() && kc.stroke_m > lo - margin && kc.stroke_m < hi + margin)
             {
-                return Err(bad("integrate", Some(c), "stroke [m]", kc.stroke_m));
+                return Err(bad(Stage::Integrate, Some(c), "stroke [m]", kc.stroke_m));
             }
             if !kc.wheel_spin_radps.is_finite() {
                 return Err(bad(
-                    "integrate",
+                    Stage::Integrate,
                     Some(c),
                     "wheel spin [rad/s]",
                     kc.wheel_spin_radps,
@@ -523,11 +548,11 @@ impl Simulation {
             }
             let s = struts[c].total_n();
             if !s.is_finite() {
-                return Err(bad("struts", Some(c), "strut force [N]", s));
+                return Err(bad(Stage::Struts, Some(c), "strut force [N]", s));
             }
             let f = tires[c].force;
             if !f.is_finite() {
-                return Err(bad("tires", Some(c), "tire force [N]", f.length()));
+                return Err(bad(Stage::Tires, Some(c), "tire force [N]", f.length()));
             }
         }
         Ok(())

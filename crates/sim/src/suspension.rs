@@ -1,4 +1,5 @@
-//! Stage 4: strut forces. Each corner's valve acts on the spring at this step's stroke, then
+//! The `Struts` stage: strut forces. Each corner's valve acts on the spring at this step's
+//! stroke, then
 //! the spring, damper and end-stop forces are evaluated (`docs/model/air-spring.md`, "The
 //! bracketed implicit update": the stroke used for the volume is the one the mechanics just
 //! produced).

@@ -1,4 +1,4 @@
-//! Stage 5: tire forces at the road contact.
+//! The `Tires` stage: tire forces at the road contact.
 //!
 //! The road is ray-cast under each wheel centre (parry, through the road crate), and the local
 //! road plane gives the contact: the point of the wheel's circle nearest the plane, the loaded
