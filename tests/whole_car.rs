@@ -509,3 +509,47 @@ fn double_lane_change_at_80_kmh_keeps_the_iso_3888_gates() {
         );
     }
 }
+
+/// In a steady turn the tire forces the step applied, as recorded in world axes, add up to the
+/// car's mass times its lateral acceleration (Newton, on the whole car: the unsprung masses
+/// turn with the body), and each one's horizontal part is the tire model's in-plane force.
+#[test]
+fn the_recorded_world_tire_forces_carry_the_car_through_a_steady_turn() {
+    let model = load(&bundled("step-steer"), &[]);
+    let mass = model.vehicle.total_mass_kg;
+    let records = run(model).expect("runs");
+    let late: Vec<&StepRecord> = records.iter().filter(|r| r.time_s > 5.0).collect();
+    assert!(late.len() > 500);
+    let mut lateral_n = 0.0;
+    let mut ay = 0.0;
+    for r in &late {
+        let (s, c) = r.yaw_rad.sin_cos();
+        let f: [f64; 2] = Corner::ALL.iter().fold([0.0, 0.0], |acc, &k| {
+            let w = r.corners[k].tire_force_world_n;
+            [acc[0] + w[0], acc[1] + w[1]]
+        });
+        lateral_n += -s * f[0] + c * f[1];
+        ay += r.ay_mps2;
+        for k in Corner::ALL {
+            let rec = &r.corners[k];
+            let w = rec.tire_force_world_n;
+            let planar = (rec.tire_fx_n.powi(2) + rec.tire_fy_n.powi(2)).sqrt();
+            let horizontal = (w[0].powi(2) + w[1].powi(2)).sqrt();
+            // Camber, roll and the contact normal tilt the frame by a few degrees at most:
+            // the vertical load's share of the horizontal force stays below 6 % of Fz.
+            assert!(
+                (horizontal - planar).abs() <= 0.06 * rec.tire_fz_n + 1.0,
+                "{k}: horizontal {horizontal} N, in-plane {planar} N, Fz {}",
+                rec.tire_fz_n
+            );
+        }
+    }
+    let n = late.len() as f64;
+    // ±3 %: the sprung CoG's a_y stands for the whole car's, and the wheels' yaw inertia.
+    assert_rel(
+        lateral_n / n,
+        mass * ay / n,
+        0.03,
+        "Σ lateral tire force / (M a_y)",
+    );
+}

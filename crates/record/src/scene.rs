@@ -103,21 +103,16 @@ pub const FORCE_ARROW_M_PER_N: f64 = 8.0e-4;
 /// Tire force arrows start this far above the contact point [m] (drawn over the road).
 pub const FORCE_ARROW_LIFT_M: f64 = 0.02;
 
-/// A tire's force in the road plane, world axes [N]: its longitudinal and lateral forces
-/// (`tire_fx_n` along the wheel heading, `tire_fy_n` to its left) turned by the car's yaw and
-/// the wheel's steer angle. The vertical load stays in the signals: drawn, it would hide inside
-/// the wheel.
+/// A tire's force in the ground plane, world axes [N]: the horizontal part of the road's force
+/// on the tire as the step applied it (`tire_force_world_n`, contact frame, camber, roll,
+/// pitch and road slope included). The vertical load stays in the signals: drawn, it would
+/// hide inside the wheel.
 pub fn ground_force_in_world(
     record: &airride_sim::StepRecord,
     corner: airride_sim::Corner,
 ) -> [f64; 3] {
-    let c = &record.corners[corner];
-    let (s, co) = (record.yaw_rad + c.steer_rad).sin_cos();
-    [
-        c.tire_fx_n * co - c.tire_fy_n * s,
-        c.tire_fx_n * s + c.tire_fy_n * co,
-        0.0,
-    ]
+    let f = record.corners[corner].tire_force_world_n;
+    [f[0], f[1], 0.0]
 }
 
 /// Where a tire's force arrow starts: the contact point, lifted over the road [m].

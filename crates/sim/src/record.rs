@@ -58,6 +58,10 @@ pub struct CornerRecord {
     pub brake_torque_nm: f64,
     /// Contact point in the world [m].
     pub contact_point_m: [f64; 3],
+    /// The road's force on the tire in world axes [N], as applied to the wheel: the tire
+    /// model's forces turned by the contact frame (road slope, camber, roll, pitch, yaw and
+    /// steer included). Recorders draw it; they do not rebuild it.
+    pub tire_force_world_n: [f64; 3],
     /// Wheel centre in the world [m].
     pub wheel_centre_m: [f64; 3],
 }

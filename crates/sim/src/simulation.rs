@@ -738,6 +738,7 @@ impl Simulation {
                 drive_torque_nm: torques.drive_nm[c],
                 brake_torque_nm: torques.brake_nm[c],
                 contact_point_m: tire.point.to_array(),
+                tire_force_world_n: tire.force.to_array(),
                 wheel_centre_m: kc.wheel_centre.to_array(),
             }
         });
