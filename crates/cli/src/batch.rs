@@ -590,44 +590,73 @@ fn fmt_opt(v: Option<f64>) -> String {
     v.map_or_else(String::new, |v| format!("{v}"))
 }
 
-/// The summary as CSV.
+/// The summary as CSV (RFC 4180 quoting, through the `csv` crate).
 pub fn to_csv(rows: &[Row]) -> String {
-    let mut s = String::from(
-        "index,id,scenario,valves,settings,status,error,duration_s,peak_roll_deg,peak_pitch_deg,peak_ay_mps2,\
-         j_roll_deg,j_pitch_deg,j_z_mps2,j_z_front_mps2,j_z_rear_mps2,wk_rms_az_mps2,max_kick_n,valve_switches\n",
-    );
-    let quote = |t: &str| {
-        if t.contains([',', '"', '\n']) {
-            format!("\"{}\"", t.replace('"', "\"\""))
-        } else {
-            t.to_owned()
-        }
-    };
-    for r in rows {
-        s.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            r.index,
-            quote(&r.id),
-            quote(&r.scenario),
-            r.valves,
-            quote(&r.settings),
-            r.status,
-            quote(&r.error),
-            r.duration_s,
-            r.peak_roll_deg,
-            r.peak_pitch_deg,
-            r.peak_ay_mps2,
+    const HEADER: [&str; 19] = [
+        "index",
+        "id",
+        "scenario",
+        "valves",
+        "settings",
+        "status",
+        "error",
+        "duration_s",
+        "peak_roll_deg",
+        "peak_pitch_deg",
+        "peak_ay_mps2",
+        "j_roll_deg",
+        "j_pitch_deg",
+        "j_z_mps2",
+        "j_z_front_mps2",
+        "j_z_rear_mps2",
+        "wk_rms_az_mps2",
+        "max_kick_n",
+        "valve_switches",
+    ];
+    let records = rows.iter().map(|r| {
+        vec![
+            r.index.to_string(),
+            r.id.clone(),
+            r.scenario.clone(),
+            r.valves.clone(),
+            r.settings.clone(),
+            r.status.clone(),
+            r.error.clone(),
+            r.duration_s.to_string(),
+            r.peak_roll_deg.to_string(),
+            r.peak_pitch_deg.to_string(),
+            r.peak_ay_mps2.to_string(),
             fmt_opt(r.j_roll_deg),
             fmt_opt(r.j_pitch_deg),
             fmt_opt(r.j_z_mps2),
             fmt_opt(r.j_z_front_mps2),
             fmt_opt(r.j_z_rear_mps2),
             fmt_opt(r.wk_rms_az_mps2),
-            r.max_kick_n,
-            r.valve_switches
-        ));
+            r.max_kick_n.to_string(),
+            r.valve_switches.to_string(),
+        ]
+    });
+    csv_text(&HEADER, records)
+}
+
+/// A CSV table: the header, then the records (every field as text), RFC 4180 quoting.
+pub fn csv_text<I, R, F>(header: &[&str], records: I) -> String
+where
+    I: IntoIterator<Item = R>,
+    R: IntoIterator<Item = F>,
+    F: AsRef<[u8]>,
+{
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    // Writing into memory fails only on a record of another length, which the callers'
+    // fixed layouts rule out; such a record would be dropped, not panic.
+    let _ = w.write_record(header);
+    for r in records {
+        let _ = w.write_record(r);
     }
-    s
+    let bytes = w.into_inner().unwrap_or_default();
+    String::from_utf8(bytes).unwrap_or_default()
 }
 
 /// The summary as Markdown.

@@ -371,38 +371,47 @@ fn num(x: Option<f64>) -> String {
     x.map_or_else(String::new, |v| format!("{v}"))
 }
 
-fn csv_field(text: &str) -> String {
-    if text.contains([',', '"', '\n']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_owned()
-    }
-}
-
 /// The summary as CSV: one row per run, its figures, then each normalized figure by hard
 /// (`_by_hard`) and by basic (`_by_basic`), empty where either is missing.
 pub fn to_csv(rows: &[SuiteRow]) -> String {
-    let mut s = String::from(
-        "scenario,name,strategy,status,peak_roll_deg,peak_pitch_deg,j_roll_deg,j_pitch_deg,\
-         residual_lean_deg,max_kick_n,j_z_mps2,j_z_front_mps2,j_z_rear_mps2,wk_rms_mps2,\
-         switches_per_s,inversion_openings,other_openings",
-    );
+    let mut header: Vec<String> = [
+        "scenario",
+        "name",
+        "strategy",
+        "status",
+        "peak_roll_deg",
+        "peak_pitch_deg",
+        "j_roll_deg",
+        "j_pitch_deg",
+        "residual_lean_deg",
+        "max_kick_n",
+        "j_z_mps2",
+        "j_z_front_mps2",
+        "j_z_rear_mps2",
+        "wk_rms_mps2",
+        "switches_per_s",
+        "inversion_openings",
+        "other_openings",
+    ]
+    .map(str::to_owned)
+    .to_vec();
     for reference in ["hard", "basic"] {
         for (name, _) in NORMALIZED {
-            s.push_str(&format!(",{name}_by_{reference}"));
+            header.push(format!("{name}_by_{reference}"));
         }
     }
-    s.push('\n');
-    for r in rows {
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let records = rows.iter().map(|r| {
         let m = &r.metrics;
         let ok = r.status == "ok";
         let v = |x: f64| if ok { format!("{x}") } else { String::new() };
         let o = |x: Option<f64>| if ok { num(x) } else { String::new() };
-        let fields = [
-            csv_field(&r.scenario),
-            csv_field(&r.name),
-            csv_field(&r.strategy),
-            csv_field(&r.status),
+        let n = |x: usize| if ok { x.to_string() } else { String::new() };
+        let mut fields = vec![
+            r.scenario.clone(),
+            r.name.clone(),
+            r.strategy.clone(),
+            r.status.clone(),
             v(m.peak_roll_deg),
             v(m.peak_pitch_deg),
             o(m.j_roll_deg),
@@ -414,18 +423,9 @@ pub fn to_csv(rows: &[SuiteRow]) -> String {
             o(m.j_z_rear_mps2),
             o(m.wk_rms_mps2),
             v(m.switches_per_s),
-            if ok {
-                m.inversion_openings.to_string()
-            } else {
-                String::new()
-            },
-            if ok {
-                m.other_openings.to_string()
-            } else {
-                String::new()
-            },
+            n(m.inversion_openings),
+            n(m.other_openings),
         ];
-        s.push_str(&fields.join(","));
         for strategy in ["hard", "basic"] {
             let reference = reference(rows, r, strategy);
             for (_, get) in NORMALIZED {
@@ -434,13 +434,12 @@ pub fn to_csv(rows: &[SuiteRow]) -> String {
                 } else {
                     None
                 };
-                s.push(',');
-                s.push_str(&num(x));
+                fields.push(num(x));
             }
         }
-        s.push('\n');
-    }
-    s
+        fields
+    });
+    crate::batch::csv_text(&header, records)
 }
 
 /// The summary as a Markdown table: the figures most read, normalized by hard and basic.

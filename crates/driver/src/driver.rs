@@ -1,8 +1,8 @@
 //! The driver the simulator calls every step: a lateral and a longitudinal control.
 
 use crate::error::{DriverError, require, require_finite};
-use crate::follower::{FollowerState, PathFollower};
 use crate::path::Path;
+use crate::preview::{PreviewDriver, PreviewInputs, PreviewState};
 use crate::speed::{Pedals, SpeedController, SpeedControllerState};
 use crate::table::{TableCursor, TimeTable};
 
@@ -11,13 +11,12 @@ use crate::table::{TableCursor, TimeTable};
 pub enum LateralControl {
     /// The steering-wheel angle (rad, positive left) over time.
     OpenLoop(TimeTable),
-    /// Follow `path` with `follower` (a [`PathFollower`]: the preview driver or pure
-    /// pursuit).
+    /// Follow `path` with `follower`.
     FollowPath {
         /// The path to follow.
         path: Path,
         /// The follower.
-        follower: PathFollower,
+        follower: PreviewDriver,
     },
     /// Follow `path` until `hold_from_s`, then the steering wheel held where it was (the
     /// fixed-steering phase of ISO 7975 braking in a turn). From `hold_from_s` the follower
@@ -27,7 +26,7 @@ pub enum LateralControl {
         /// The path to follow.
         path: Path,
         /// The follower.
-        follower: PathFollower,
+        follower: PreviewDriver,
         /// Time from which the steering wheel is held, s.
         hold_from_s: f64,
     },
@@ -71,8 +70,7 @@ pub struct VehicleObservation {
     pub forward_speed_mps: f64,
     /// Speed of the centre of the rear axle along the vehicle's y axis, m/s (positive to
     /// the left; 0 for a car whose rear wheels do not slip sideways, like a kinematic
-    /// bicycle). The preview driver predicts along the direction of travel it gives; pure
-    /// pursuit does not use it.
+    /// bicycle). The preview driver predicts along the direction of travel it gives.
     pub lateral_speed_mps: f64,
     /// Yaw rate, rad/s (positive turning left). Used by the preview driver.
     pub yaw_rate_radps: f64,
@@ -94,7 +92,7 @@ pub struct DriverInputs {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DriverState {
     steering_cursor: TableCursor,
-    follower: FollowerState,
+    follower: PreviewState,
     throttle_cursor: TableCursor,
     brake_cursor: TableCursor,
     speed: SpeedControllerState,
@@ -105,7 +103,7 @@ impl DriverState {
     /// The follower's state (steering filter and last geometry); initial when the driver
     /// does not follow a path.
     #[must_use]
-    pub fn follower(&self) -> &FollowerState {
+    pub fn follower(&self) -> &PreviewState {
         &self.follower
     }
 
@@ -180,7 +178,7 @@ impl Driver {
         let follower = match &self.lateral {
             LateralControl::FollowPath { follower, .. }
             | LateralControl::FollowPathThenHold { follower, .. } => follower.initial_state(),
-            LateralControl::OpenLoop(_) => FollowerState::default(),
+            LateralControl::OpenLoop(_) => PreviewState::default(),
         };
         let speed = match &self.longitudinal {
             LongitudinalControl::HoldSpeed { speed, .. } => speed.initial_state(),
@@ -210,7 +208,7 @@ impl Driver {
         let steering_wheel_rad = match &self.lateral {
             LateralControl::OpenLoop(table) => table.value_at_with(t, &mut state.steering_cursor),
             LateralControl::FollowPath { path, follower } => {
-                follower.update(path, &mut state.follower, obs, dt_secs)
+                follower.update(path, &mut state.follower, &preview_inputs(obs), dt_secs)
             }
             LateralControl::FollowPathThenHold {
                 path,
@@ -218,7 +216,7 @@ impl Driver {
                 hold_from_s,
             } => {
                 if t < *hold_from_s {
-                    follower.update(path, &mut state.follower, obs, dt_secs)
+                    follower.update(path, &mut state.follower, &preview_inputs(obs), dt_secs)
                 } else {
                     state.follower.steering_wheel_rad()
                 }
@@ -258,6 +256,17 @@ impl Driver {
     }
 }
 
+/// What the preview driver takes of an observation.
+fn preview_inputs(obs: &VehicleObservation) -> PreviewInputs {
+    PreviewInputs {
+        rear_axle_xy_m: obs.rear_axle_position_xy_m,
+        yaw_rad: obs.yaw_rad,
+        forward_speed_mps: obs.forward_speed_mps,
+        lateral_speed_mps: obs.lateral_speed_mps,
+        yaw_rate_radps: obs.yaw_rate_radps,
+    }
+}
+
 /// Every value of a pedal table in `[0, 1]`.
 fn check_pedal_table(name: &str, table: &TimeTable) -> Result<(), DriverError> {
     for (i, &v) in table.values().iter().enumerate() {
@@ -274,8 +283,7 @@ fn check_pedal_table(name: &str, table: &TimeTable) -> Result<(), DriverError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::preview::{PreviewDriver, PreviewDriverParams};
-    use crate::pursuit::{PurePursuit, PurePursuitParams};
+    use crate::preview::PreviewDriverParams;
     use crate::speed::SpeedControllerParams;
     use crate::table::Interpolation;
 
@@ -337,9 +345,7 @@ mod tests {
             SpeedControllerParams::default(),
         )
         .unwrap();
-        let follower = PurePursuit::new(PurePursuitParams::new(3.0, 16.0))
-            .unwrap()
-            .into();
+        let follower = PreviewDriver::new(PreviewDriverParams::new(3.0, 16.0)).unwrap();
         let path = Path::circle([0.0, 50.0], 50.0, crate::path::Turn::Left).unwrap();
         let brake = TimeTable::new(
             vec![1.0, 1.2, 2.0, 2.2],
@@ -389,46 +395,24 @@ mod tests {
     }
 
     #[test]
-    fn follows_with_either_follower_and_reports_its_state() {
-        let path = Path::line([0.0, 1.0], 0.0).unwrap();
-        let pedals = || LongitudinalControl::OpenLoop {
-            throttle: TimeTable::constant(0.0).unwrap(),
-            brake: TimeTable::constant(0.0).unwrap(),
-        };
-        let preview = Driver::new(
+    fn follows_a_path_and_reports_the_followers_state() {
+        let driver = Driver::new(
             LateralControl::FollowPath {
-                path: path.clone(),
-                follower: PreviewDriver::new(PreviewDriverParams::new(3.0, 16.0))
-                    .unwrap()
-                    .into(),
+                path: Path::line([0.0, 1.0], 0.0).unwrap(),
+                follower: PreviewDriver::new(PreviewDriverParams::new(3.0, 16.0)).unwrap(),
             },
-            pedals(),
+            LongitudinalControl::OpenLoop {
+                throttle: TimeTable::constant(0.0).unwrap(),
+                brake: TimeTable::constant(0.0).unwrap(),
+            },
         )
         .unwrap();
-        let pursuit = Driver::new(
-            LateralControl::FollowPath {
-                path,
-                follower: PurePursuit::new(PurePursuitParams::new(3.0, 16.0))
-                    .unwrap()
-                    .into(),
-            },
-            pedals(),
-        )
-        .unwrap();
-        for driver in [&preview, &pursuit] {
-            let mut s = driver.initial_state();
-            assert_eq!(s.follower().lateral_offset_m(), None);
-            // The lane is 1 m to the left: both steer left.
-            let out = driver.update(&mut s, &obs(0.0), 0.001);
-            assert!(out.steering_wheel_rad > 0.0, "{out:?}");
-            assert_eq!(s.follower().steering_wheel_rad(), out.steering_wheel_rad);
-            assert_eq!(s.follower().lateral_offset_m(), Some(-1.0));
-        }
-        let mut s = preview.initial_state();
-        preview.update(&mut s, &obs(0.0), 0.001);
-        assert!(s.follower().preview().is_some() && s.follower().pursuit().is_none());
-        let mut s = pursuit.initial_state();
-        pursuit.update(&mut s, &obs(0.0), 0.001);
-        assert!(s.follower().pursuit().is_some() && s.follower().preview().is_none());
+        let mut s = driver.initial_state();
+        assert_eq!(s.follower().report(), None);
+        // The lane is 1 m to the left: steer left.
+        let out = driver.update(&mut s, &obs(0.0), 0.001);
+        assert!(out.steering_wheel_rad > 0.0, "{out:?}");
+        assert_eq!(s.follower().steering_wheel_rad(), out.steering_wheel_rad);
+        assert_eq!(s.follower().report().unwrap().lateral_offset_m, -1.0);
     }
 }

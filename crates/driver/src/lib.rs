@@ -7,10 +7,12 @@
 //! and gets back the steering-wheel angle, the throttle and the brake ([`DriverInputs`]).
 //!
 //! Plain structs and functions: no I/O, no printing, no global state, no randomness, no
-//! hash maps; the same observations give bit-identical inputs. Descriptions are validated
-//! once by their constructors (errors name the field and the rule, [`DriverError`]) and are
-//! immutable afterwards; everything that changes from step to step lives in `Copy` state
-//! structs ([`DriverState`] and the states of its parts). Nothing allocates per step.
+//! hash maps; the same observations give bit-identical inputs on one platform and build (the
+//! trigonometry is the standard library's, whose last bits may differ across platforms).
+//! Descriptions are validated once by their constructors (errors name the field and the
+//! rule, [`DriverError`]) and are immutable afterwards; everything that changes from step to
+//! step lives in `Copy` state structs ([`DriverState`] and the states of its parts). Nothing
+//! allocates per step.
 //!
 //! # Conventions
 //!
@@ -34,14 +36,10 @@
 //!   closest-point query and the mean curvature between two arc lengths;
 //!   [`iso3888_1_double_lane_change`] builds the ISO 3888-1 gates and a
 //!   centre path through them.
-//! * Path followers ([`PathFollower`]), both referred to the rear axle, with steering ratio,
-//!   clamp, lag and rate limit:
-//!   * [`PreviewDriver`], the one for a dynamic car: it predicts where the rear axle will be
-//!     a preview time ahead from its direction of travel and yaw rate, steers by the path
-//!     curvature ahead (with a lead for the car's response) plus a gain on the predicted
-//!     error and the course error;
-//!   * [`PurePursuit`]: geometric pursuit of a goal point a look-ahead ahead on the path,
-//!     exact for a kinematic car, poorly damped on one with tire and yaw dynamics.
+//! * [`PreviewDriver`], the path follower, referred to the rear axle, with steering ratio,
+//!   clamp, lag and rate limit: it predicts where the rear axle will be a preview time ahead
+//!   from its direction of travel and yaw rate, steers by the path curvature ahead (with a
+//!   lead for the car's response) plus a gain on the predicted error and the course error.
 //! * [`Driver`]: a [`LateralControl`] (open-loop steering, path following, or path following
 //!   then a held wheel) and a [`LongitudinalControl`] (open-loop pedals, or speed hold with
 //!   an optional brake table that takes over wherever it is above zero — braking in a turn).
@@ -59,7 +57,7 @@
 //! let driver = Driver::new(
 //!     LateralControl::FollowPath {
 //!         path: Path::circle([0.0, 100.0], 100.0, Turn::Left)?,
-//!         follower: PreviewDriver::new(PreviewDriverParams::new(2.9, 16.0))?.into(),
+//!         follower: PreviewDriver::new(PreviewDriverParams::new(2.9, 16.0))?,
 //!     },
 //!     LongitudinalControl::HoldSpeed {
 //!         speed: SpeedController::new(TimeTable::constant(20.0)?, SpeedControllerParams::default())?,
@@ -82,11 +80,9 @@
 
 mod driver;
 mod error;
-mod follower;
 mod iso3888;
 mod path;
 mod preview;
-mod pursuit;
 mod signals;
 mod speed;
 mod table;
@@ -95,7 +91,6 @@ pub use driver::{
     Driver, DriverInputs, DriverState, LateralControl, LongitudinalControl, VehicleObservation,
 };
 pub use error::DriverError;
-pub use follower::{FollowerState, PathFollower};
 pub use iso3888::{
     DoubleLaneChange, DoubleLaneChangeParams, Gate, ISO3888_1_LATERAL_OFFSET_M,
     TRANSITION_SAMPLE_SPACING_M, iso3888_1_double_lane_change,
@@ -107,7 +102,6 @@ pub use preview::{
     FEEDFORWARD_WINDOW_MIN_M, PreviewDriver, PreviewDriverParams, PreviewInputs, PreviewReport,
     PreviewState,
 };
-pub use pursuit::{PurePursuit, PurePursuitParams, PursuitInputs, PursuitReport, PursuitState};
 pub use signals::{SINE_SAMPLES_PER_CYCLE, chicane, ramp, sine_with_dwell, step_steer};
 pub use speed::{PedalMode, Pedals, SpeedController, SpeedControllerParams, SpeedControllerState};
 pub use table::{Interpolation, MAX_TABLE_POINTS, TableCursor, TimeTable};

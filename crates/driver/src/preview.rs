@@ -3,7 +3,6 @@
 use std::f64::consts::FRAC_PI_2;
 
 use crate::error::{DriverError, require, require_non_negative, require_positive};
-use crate::follower::steer_towards;
 use crate::path::{Path, PathCursor, wrap_angle};
 
 /// Shortest half-window of the feed-forward curvature, m: keeps the finite differences of
@@ -25,7 +24,7 @@ pub struct PreviewDriverParams {
     pub preview_min_m: f64,
     /// Preview time: the preview distance is this times the speed (when longer than the
     /// minimum), s.
-    pub preview_time_s: f64,
+    pub preview_time_secs: f64,
     /// Feedback gain `k`, dimensionless: 1 asks for the curvature change that would put the
     /// predicted point back on the path over the preview distance, 2 for twice that.
     pub feedback_gain: f64,
@@ -34,10 +33,10 @@ pub struct PreviewDriverParams {
     pub course_damping: f64,
     /// Lead of the feed-forward: the path curvature is taken this far ahead of the rear
     /// axle, s (times the speed).
-    pub feedforward_lead_s: f64,
+    pub feedforward_lead_secs: f64,
     /// Half-width of the window over which the feed-forward averages the path curvature, s
     /// (times the speed, at least [`FEEDFORWARD_WINDOW_MIN_M`]).
-    pub feedforward_window_s: f64,
+    pub feedforward_window_secs: f64,
     /// Response time of the car's path curvature to the steering wheel per unit of speed,
     /// s per m/s: at speed `v` the feed-forward inverts a first-order lag of
     /// `τ = response_time_s_per_mps · v` by adding `τ` times the rate at which the path
@@ -50,7 +49,7 @@ pub struct PreviewDriverParams {
     pub max_steering_wheel_rad: f64,
     /// Time constant of the first-order lag between command and steering wheel, s; 0 for
     /// none.
-    pub lag_time_constant_s: f64,
+    pub lag_time_constant_secs: f64,
     /// Largest steering-wheel rate, rad/s; `None` for no limit.
     pub max_steering_wheel_rate_radps: Option<f64>,
 }
@@ -68,15 +67,15 @@ impl PreviewDriverParams {
             wheelbase_m,
             steering_ratio,
             preview_min_m: 5.0,
-            preview_time_s: 0.8,
+            preview_time_secs: 0.8,
             feedback_gain: 2.0,
             course_damping: 0.4,
-            feedforward_lead_s: 0.1,
-            feedforward_window_s: 0.35,
+            feedforward_lead_secs: 0.1,
+            feedforward_window_secs: 0.35,
             response_time_s_per_mps: 0.0225,
             understeer_gradient_rad_per_mps2: 0.0,
             max_steering_wheel_rad: 3.0 * std::f64::consts::PI,
-            lag_time_constant_s: 0.1,
+            lag_time_constant_secs: 0.1,
             max_steering_wheel_rate_radps: Some(1000.0_f64.to_radians()),
         }
     }
@@ -94,11 +93,11 @@ impl PreviewDriverParams {
         require_positive("wheelbase_m", self.wheelbase_m)?;
         require_positive("steering_ratio", self.steering_ratio)?;
         require_positive("preview_min_m", self.preview_min_m)?;
-        require_non_negative("preview_time_s", self.preview_time_s)?;
+        require_non_negative("preview_time_secs", self.preview_time_secs)?;
         require_positive("feedback_gain", self.feedback_gain)?;
         require_non_negative("course_damping", self.course_damping)?;
-        require_non_negative("feedforward_lead_s", self.feedforward_lead_s)?;
-        require_non_negative("feedforward_window_s", self.feedforward_window_s)?;
+        require_non_negative("feedforward_lead_secs", self.feedforward_lead_secs)?;
+        require_non_negative("feedforward_window_secs", self.feedforward_window_secs)?;
         require_non_negative("response_time_s_per_mps", self.response_time_s_per_mps)?;
         require(
             self.understeer_gradient_rad_per_mps2.is_finite(),
@@ -107,7 +106,7 @@ impl PreviewDriverParams {
             "finite",
         )?;
         require_positive("max_steering_wheel_rad", self.max_steering_wheel_rad)?;
-        require_non_negative("lag_time_constant_s", self.lag_time_constant_s)?;
+        require_non_negative("lag_time_constant_secs", self.lag_time_constant_secs)?;
         if let Some(rate) = self.max_steering_wheel_rate_radps {
             require(
                 rate.is_finite() && rate > 0.0,
@@ -199,7 +198,7 @@ impl PreviewState {
 /// 1. **Prediction.** The rear axle is predicted along its direction of travel `χ` (the yaw
 ///    plus the sideslip `atan(v_y / v_x)` of the rear axle), bending with the measured yaw
 ///    rate `r` (curvature `r / v`), over the preview distance
-///    `D = max(preview_min_m, preview_time_s · v)`: the point it reaches on that
+///    `D = max(preview_min_m, preview_time_secs · v)`: the point it reaches on that
 ///    constant-curvature arc is the predicted point `P`. The yaw rate is what the car is
 ///    already doing with the wheel the driver holds, so the prediction does not steer again
 ///    for a turn that is building up, which damps the loop; the sideslip matters at speed
@@ -213,8 +212,8 @@ impl PreviewState {
 /// 3. **Feedback.** The curvature change that would put `P` back on the path over `D` is
 ///    `−2 e / D²`; the driver asks for `k` times it (`feedback_gain`).
 /// 4. **Feed-forward.** The path curvature ahead, from the path heading
-///    ([`Path::mean_curvature`]) around the arc length `s + feedforward_lead_s · v` of the
-///    rear axle, over the half-window `h = max(1 m, feedforward_window_s · v)`: with `κ₋`
+///    ([`Path::mean_curvature`]) around the arc length `s + feedforward_lead_secs · v` of the
+///    rear axle, over the half-window `h = max(1 m, feedforward_window_secs · v)`: with `κ₋`
 ///    and `κ₊` the mean curvatures of the halves behind and ahead of that point,
 ///    `κ_ff = (κ₋ + κ₊) / 2 + τ v (κ₊ − κ₋) / h`, the mean curvature over the window plus
 ///    the response time `τ = response_time_s_per_mps · v` times the rate at which it
@@ -224,8 +223,9 @@ impl PreviewState {
 /// 5. **Steering.** The commanded curvature `κ = κ_ff + feedback` becomes the road-wheel
 ///    angle `atan(L κ) + K_us v² κ` (Ackermann plus the understeer gradient), the
 ///    steering-wheel command `ratio` times that, clamped to `±max_steering_wheel_rad`;
-///    the driver's hands follow it through the optional first-order lag and rate limit, as
-///    for [`PurePursuit`](crate::PurePursuit).
+///    the driver's hands follow it through an optional first-order lag (time constant
+///    `lag_time_constant_secs`, a neuromuscular delay of about 0.1 s for a human) and an
+///    optional rate limit.
 ///
 /// The law is exact in steady state: on a circle with the car on it (a neutral car, or
 /// `K_us` matched) `P` lies on the circle, the course is the path heading and the
@@ -253,7 +253,7 @@ impl PreviewState {
 ///
 /// Speed enters through the distances (preview, lead and window all grow with `v`) and the
 /// response time `τ ∝ v`; the gains themselves are not scheduled. A car that answers the
-/// wheel at once (a kinematic model) wants `feedforward_lead_s` and
+/// wheel at once (a kinematic model) wants `feedforward_lead_secs` and
 /// `response_time_s_per_mps` at 0: with the defaults it turns in early and overshoots.
 ///
 /// Forward driving only.
@@ -288,7 +288,7 @@ impl PreviewDriver {
     /// Preview distance at speed `speed_mps`, m.
     #[must_use]
     pub fn preview_m(&self, speed_mps: f64) -> f64 {
-        (self.params.preview_time_s * speed_mps.abs()).max(self.params.preview_min_m)
+        (self.params.preview_time_secs * speed_mps.abs()).max(self.params.preview_min_m)
     }
 
     /// The feed-forward curvature at speed `speed_mps` for a rear axle at arc length
@@ -297,12 +297,12 @@ impl PreviewDriver {
     pub fn feedforward_curvature(&self, path: &Path, arc_length_m: f64, speed_mps: f64) -> f64 {
         let p = &self.params;
         let v = speed_mps.abs();
-        let centre = arc_length_m + p.feedforward_lead_s * v;
-        let half = (p.feedforward_window_s * v).max(FEEDFORWARD_WINDOW_MIN_M);
+        let centre = arc_length_m + p.feedforward_lead_secs * v;
+        let half = (p.feedforward_window_secs * v).max(FEEDFORWARD_WINDOW_MIN_M);
         let behind = path.mean_curvature(centre - half, centre);
         let ahead = path.mean_curvature(centre, centre + half);
-        let response_s = p.response_time_s_per_mps * v;
-        0.5 * (behind + ahead) + response_s * v * (ahead - behind) / half
+        let response_secs = p.response_time_s_per_mps * v;
+        0.5 * (behind + ahead) + response_secs * v * (ahead - behind) / half
     }
 
     /// Advances the follower by `dt_secs` and returns the steering-wheel angle, rad
@@ -366,7 +366,7 @@ impl PreviewDriver {
                 state.steering_wheel_rad,
                 command,
                 dt_secs,
-                p.lag_time_constant_s,
+                p.lag_time_constant_secs,
                 p.max_steering_wheel_rate_radps,
                 p.max_steering_wheel_rad,
             );
@@ -386,6 +386,27 @@ impl PreviewDriver {
         });
         state.steering_wheel_rad
     }
+}
+
+/// The driver's hands: moves the steering wheel from `current` towards `command` over
+/// `dt_secs` through a first-order lag of time constant `lag_secs` (none if 0) and a rate
+/// limit (none if `None`), and keeps it within `±max_rad`.
+fn steer_towards(
+    current: f64,
+    command: f64,
+    dt_secs: f64,
+    lag_secs: f64,
+    max_rate_radps: Option<f64>,
+    max_rad: f64,
+) -> f64 {
+    let mut change = command - current;
+    if lag_secs > 0.0 {
+        change *= -(-dt_secs / lag_secs).exp_m1();
+    }
+    if let Some(rate) = max_rate_radps {
+        change = change.clamp(-rate * dt_secs, rate * dt_secs);
+    }
+    (current + change).clamp(-max_rad, max_rad)
 }
 
 /// Displacement `(along, left)` in the frame of the start direction after running `length`
@@ -413,7 +434,7 @@ mod tests {
 
     fn driver(lag: f64, rate: Option<f64>) -> PreviewDriver {
         PreviewDriver::new(PreviewDriverParams {
-            lag_time_constant_s: lag,
+            lag_time_constant_secs: lag,
             max_steering_wheel_rate_radps: rate,
             ..PreviewDriverParams::new(L, RATIO)
         })

@@ -1,4 +1,4 @@
-//! The path followers on a single-track car with tire and yaw dynamics, where damping
+//! The preview driver on a single-track car with tire and yaw dynamics, where damping
 //! matters: a 2300 kg sedan (yaw inertia 5500 kg·m², CoG midway along a 3.3 m wheelbase,
 //! steering ratio 16) on saturating tires with a lateral relaxation length, at a constant
 //! forward speed. Per axle, the steady lateral force is `μ Fz sin(C atan(B α))` (μ = 1,
@@ -6,15 +6,13 @@
 //! `Ḟ = (v / σ)(F_ss − F)`, σ = 0.5 m; 1 ms explicit Euler steps. Its yaw rate rises in
 //! about 0.25 s, and its rear axle runs about 3° outside its heading at 5 m/s².
 //!
-//! Checked: taking up a 1 m lane offset at 80 km/h (the preview driver without ringing,
-//! pure pursuit with it), the ISO 3888-1 double lane change at 80 km/h with every body
+//! Checked: taking up a 1 m lane offset at 80 km/h without ringing, the ISO 3888-1 double lane change at 80 km/h with every body
 //! corner inside the lanes and the car settled soon after the exit, and a 100 m circle at
 //! 80 km/h (with the rear axle's lateral speed, and without it).
 
 use airride_driver::{
-    DoubleLaneChangeParams, Gate, Path, PathCursor, PathFollower, PreviewDriver,
-    PreviewDriverParams, PurePursuit, PurePursuitParams, Turn, VehicleObservation,
-    iso3888_1_double_lane_change,
+    DoubleLaneChangeParams, Gate, Path, PathCursor, PreviewDriver, PreviewDriverParams,
+    PreviewInputs, Turn, iso3888_1_double_lane_change,
 };
 
 const DT: f64 = 0.001;
@@ -94,10 +92,9 @@ impl Car {
     }
 
     /// What the driver sees; `with_lateral_speed = false` hides the rear axle's sideslip.
-    fn observe(&self, time_s: f64, with_lateral_speed: bool) -> VehicleObservation {
-        VehicleObservation {
-            time_s,
-            rear_axle_position_xy_m: self.rear_axle(),
+    fn observe(&self, with_lateral_speed: bool) -> PreviewInputs {
+        PreviewInputs {
+            rear_axle_xy_m: self.rear_axle(),
             yaw_rad: self.yaw,
             forward_speed_mps: self.vx,
             lateral_speed_mps: if with_lateral_speed {
@@ -128,23 +125,15 @@ impl Car {
     }
 }
 
-fn preview() -> PathFollower {
-    PreviewDriver::new(PreviewDriverParams::new(WHEELBASE_M, RATIO))
-        .unwrap()
-        .into()
-}
-
-fn pursuit() -> PathFollower {
-    PurePursuit::new(PurePursuitParams::new(WHEELBASE_M, RATIO))
-        .unwrap()
-        .into()
+fn preview() -> PreviewDriver {
+    PreviewDriver::new(PreviewDriverParams::new(WHEELBASE_M, RATIO)).unwrap()
 }
 
 /// Drives `car` along `path` with `follower` for `secs`, calling `each` after every step
 /// with the time, the car and the rear axle's offset from the path.
 fn drive(
     path: &Path,
-    follower: PathFollower,
+    follower: PreviewDriver,
     car: &mut Car,
     secs: f64,
     with_lateral_speed: bool,
@@ -154,7 +143,7 @@ fn drive(
     let mut cursor = PathCursor::default();
     for k in 0..(secs / DT).round() as usize {
         let t = k as f64 * DT;
-        let steering = follower.update(path, &mut state, &car.observe(t, with_lateral_speed), DT);
+        let steering = follower.update(path, &mut state, &car.observe(with_lateral_speed), DT);
         car.step(steering);
         let (offset, _, _) = path.lateral_offset_and_heading(car.rear_axle(), &mut cursor);
         each(t + DT, car, offset);
@@ -163,7 +152,7 @@ fn drive(
 
 /// Undershoot (most negative offset) and worst offset from 3 s on when taking up a 1 m
 /// offset from a straight lane at 80 km/h.
-fn lane_offset(follower: PathFollower) -> (f64, f64) {
+fn lane_offset(follower: PreviewDriver) -> (f64, f64) {
     let path = Path::line([0.0, 0.0], 0.0).unwrap();
     let mut car = Car::new(0.0, 1.0, 80.0 / 3.6);
     let mut undershoot = 0.0_f64;
@@ -184,11 +173,6 @@ fn takes_up_a_lane_offset_without_ringing() {
     let (undershoot, after_3_s) = lane_offset(preview());
     assert!(undershoot > -0.05, "preview: {undershoot}");
     assert!(after_3_s < 0.05, "preview: {after_3_s}");
-    // Pure pursuit with its defaults (look-ahead 13 m) on the same car: the yaw and tire lag
-    // it does not see make it swing 0.58 m past the lane and still 0.36 m off after 3 s.
-    let (undershoot, after_3_s) = lane_offset(pursuit());
-    assert!(undershoot < -0.3, "pursuit: {undershoot}");
-    assert!(after_3_s > 0.2, "pursuit: {after_3_s}");
 }
 
 /// What one run through the ISO 3888-1 double lane change gives.
@@ -203,7 +187,7 @@ struct LaneChange {
 /// The double lane change at `kmh` with the preview driver of `params`.
 fn lane_change(kmh: f64, params: PreviewDriverParams) -> LaneChange {
     let dlc = iso3888_1_double_lane_change(&DoubleLaneChangeParams::new(WIDTH_M)).unwrap();
-    let follower = PreviewDriver::new(params).unwrap().into();
+    let follower = PreviewDriver::new(params).unwrap();
     let mut car = Car::new(-50.0, 0.0, kmh / 3.6);
     let lane_5 = dlc.gates()[2].centre_y_m();
     let mut run = LaneChange {

@@ -1,19 +1,17 @@
-//! Both path followers with their default parameters on a kinematic bicycle, referred to the
-//! rear axle like the followers: `ẋ = v cos ψ`, `ẏ = v sin ψ`, `ψ̇ = v tan(δ) / L`, with
+//! The preview driver on a kinematic bicycle, referred to the rear axle like the driver: `ẋ = v cos ψ`, `ẏ = v sin ψ`, `ψ̇ = v tan(δ) / L`, with
 //! `δ = steering-wheel angle / ratio`, L = 2.9 m, ratio 16, 1 ms explicit Euler steps. The
 //! rear axle of a kinematic bicycle does not slip sideways, so its lateral speed is 0; its
 //! yaw rate is the `ψ̇` above.
 //!
-//! Checked, for the preview driver and for pure pursuit: convergence onto a straight lane
+//! Checked: convergence onto a straight lane
 //! from a 1 m offset, the steady offset on a 100 m circle, the ISO 3888-1 double lane change
 //! at 60 km/h with the whole [`Driver`] (speed hold included) without touching a cone line,
 //! and braking in a turn. (The car with tire and yaw dynamics is in `dynamic_bicycle.rs`.)
 
 use airride_driver::{
     DoubleLaneChangeParams, Driver, DriverInputs, Gate, LateralControl, LongitudinalControl, Path,
-    PathCursor, PathFollower, PreviewDriver, PreviewDriverParams, PurePursuit, PurePursuitParams,
-    SpeedController, SpeedControllerParams, TimeTable, Turn, VehicleObservation,
-    iso3888_1_double_lane_change, ramp,
+    PathCursor, PreviewDriver, PreviewDriverParams, SpeedController, SpeedControllerParams,
+    TimeTable, Turn, VehicleObservation, iso3888_1_double_lane_change, ramp,
 };
 
 const DT: f64 = 0.001;
@@ -91,35 +89,26 @@ impl Car {
     }
 }
 
-fn preview() -> PathFollower {
-    PreviewDriver::new(PreviewDriverParams::new(WHEELBASE_M, RATIO))
-        .unwrap()
-        .into()
+fn preview() -> PreviewDriver {
+    PreviewDriver::new(PreviewDriverParams::new(WHEELBASE_M, RATIO)).unwrap()
 }
 
 /// The preview driver for a car that answers the wheel at once: no feed-forward lead for
 /// a response time.
-fn kinematic_preview() -> PathFollower {
+fn kinematic_preview() -> PreviewDriver {
     PreviewDriver::new(PreviewDriverParams {
-        feedforward_lead_s: 0.0,
+        feedforward_lead_secs: 0.0,
         response_time_s_per_mps: 0.0,
         ..PreviewDriverParams::new(WHEELBASE_M, RATIO)
     })
     .unwrap()
-    .into()
-}
-
-fn pursuit() -> PathFollower {
-    PurePursuit::new(PurePursuitParams::new(WHEELBASE_M, RATIO))
-        .unwrap()
-        .into()
 }
 
 /// Drives `car` along `path` with `follower` at constant speed for `secs`, calling `each`
 /// after every step with the car and the path offset of its rear axle.
 fn follow(
     path: &Path,
-    follower: PathFollower,
+    follower: PreviewDriver,
     car: &mut Car,
     secs: f64,
     mut each: impl FnMut(&Car, f64),
@@ -147,7 +136,7 @@ fn follow(
 
 /// Worst offset from x = 50 m on and the largest undershoot (most negative offset) when
 /// taking up a 1 m offset from a straight lane at 20 m/s, and the car at the end.
-fn straight_lane_from_one_metre(follower: PathFollower) -> (f64, f64, Car) {
+fn straight_lane_from_one_metre(follower: PreviewDriver) -> (f64, f64, Car) {
     let path = Path::line([0.0, 0.0], 0.0).unwrap();
     let mut car = Car::new(0.0, 1.0, 20.0);
     let mut worst_after_50_m = 0.0_f64;
@@ -171,16 +160,10 @@ fn converges_onto_a_straight_lane_from_one_metre() {
     assert!(worst < 0.04, "preview: {worst}");
     assert!(undershoot > -0.02, "preview: {undershoot}");
     assert!(car.y.abs() < 1e-4 && car.yaw.abs() < 1e-4);
-    // Look-ahead 12 m at 20 m/s: ωn = √2 v/l_d = 2.4 rad/s, ζ = 0.71 before the 0.1 s lag.
-    // Measured: 3.6 mm at most from x = 50 m on, undershoot 5.6 cm, 5e-14 m at the end.
-    let (worst, undershoot, car) = straight_lane_from_one_metre(pursuit());
-    assert!(worst < 0.01, "pursuit: {worst}");
-    assert!(undershoot > -0.1, "pursuit: {undershoot}");
-    assert!(car.y.abs() < 1e-4 && car.yaw.abs() < 1e-4);
 }
 
 /// Worst offset from 10 s on, starting 1 m outside a 100 m left circle at 20 m/s.
-fn circle_offset(follower: PathFollower) -> f64 {
+fn circle_offset(follower: PreviewDriver) -> f64 {
     let r = 100.0;
     let path = Path::circle([0.0, r], r, Turn::Left).unwrap();
     let mut car = Car::new(0.0, -1.0, 20.0);
@@ -197,13 +180,10 @@ fn circle_offset(follower: PathFollower) -> f64 {
 
 #[test]
 fn holds_a_100_m_circle() {
-    // Both laws give the circle's curvature exactly; what remains is the plant's Euler
-    // integration. Measured from 10 s on (almost 1.3 laps): 2.2 mm (preview), 1.2 mm
-    // (pursuit).
-    let preview_offset = circle_offset(preview());
-    assert!(preview_offset < 0.01, "preview: {preview_offset}");
-    let pursuit_offset = circle_offset(pursuit());
-    assert!(pursuit_offset < 0.01, "pursuit: {pursuit_offset}");
+    // The law gives the circle's curvature exactly; what remains is the plant's Euler
+    // integration. Measured from 10 s on (almost 1.3 laps): 2.2 mm.
+    let offset = circle_offset(preview());
+    assert!(offset < 0.01, "{offset}");
 }
 
 /// Margin of the body inside `gate` at this step (m, negative when outside), or `None` when
@@ -227,7 +207,7 @@ struct LaneChange {
 }
 
 /// The double lane change at 60 km/h with `follower` and the speed hold.
-fn lane_change(follower: PathFollower) -> LaneChange {
+fn lane_change(follower: PreviewDriver) -> LaneChange {
     let v = 60.0 / 3.6;
     let dlc = iso3888_1_double_lane_change(&DoubleLaneChangeParams::new(WIDTH_M)).unwrap();
     let speed = SpeedController::new(
@@ -292,33 +272,19 @@ fn drives_the_iso_3888_1_double_lane_change_at_60_kmh() {
     // `kinematic_preview`), measured: margins 0.097, 0.145 and 0.170 m; peak steering-wheel
     // angle 0.602 rad (34°). With its defaults, which lead the path by the response of a car
     // with tires, it misses sections 3 and 5 of this car by 0.10 and 0.15 m: a kinematic
-    // car answers the wheel at once and overshoots the lanes. Pure pursuit, the exact law
-    // for this car, measured: margins 0.149, 0.164 and 0.236 m; peak 0.652 rad (37°). Speed
-    // within 0.119 m/s for both.
-    for (name, follower, min_margin) in [
-        ("preview", kinematic_preview(), 0.05),
-        ("pursuit", pursuit(), 0.1),
-    ] {
-        let run = lane_change(follower);
-        for (margin, section) in run.margins.iter().zip([1, 3, 5]) {
-            assert!(
-                *margin > min_margin,
-                "{name}: section {section}: margin {margin} m"
-            );
-        }
-        assert_eq!(run.cones_hit, 0, "{name}");
-        assert!(
-            run.worst_speed_error < 0.2,
-            "{name}: {}",
-            run.worst_speed_error
-        );
-        assert!(run.peak_steering < 1.0, "{name}: {}", run.peak_steering);
+    // car answers the wheel at once and overshoots the lanes. Speed within 0.119 m/s.
+    let run = lane_change(kinematic_preview());
+    for (margin, section) in run.margins.iter().zip([1, 3, 5]) {
+        assert!(*margin > 0.05, "section {section}: margin {margin} m");
     }
+    assert_eq!(run.cones_hit, 0);
+    assert!(run.worst_speed_error < 0.2, "{}", run.worst_speed_error);
+    assert!(run.peak_steering < 1.0, "{}", run.peak_steering);
 }
 
 /// Braking in a turn with `follower`: (throttle and brake before the brake, deceleration
 /// between 9 s and 11 s, worst offset).
-fn brake_in_turn(follower: PathFollower) -> (DriverInputs, f64, f64) {
+fn brake_in_turn(follower: PreviewDriver) -> (DriverInputs, f64, f64) {
     let r = 100.0;
     let path = Path::circle([0.0, r], r, Turn::Left).unwrap();
     let speed = SpeedController::new(
@@ -371,21 +337,15 @@ fn brakes_in_a_turn_while_following_the_circle() {
     // 20 m/s on a 100 m left circle (4 m/s²) under speed hold; from 8 s the brake override
     // lifts off the throttle and brakes to 0.4 (≈ 3.9 m/s²) in 0.2 s, while the follower
     // keeps following the circle.
-    for (name, follower) in [("preview", preview()), ("pursuit", pursuit())] {
-        let (before, decel, worst_offset) = brake_in_turn(follower);
-        // Before the switch: holding 20 m/s takes a little throttle and no brake.
-        assert!(
-            before.throttle > 0.0 && before.throttle < 0.1 && before.brake == 0.0,
-            "{name}: {before:?}"
-        );
-        // Braking: 0.4 g plus about 0.15 m/s² of resistance. Measured: 4.070 m/s² between
-        // 9 s and 11 s (16.27 to 8.13 m/s).
-        assert!(
-            (decel - (0.4 * 9.81 + 0.15)).abs() < 0.05,
-            "{name}: {decel}"
-        );
-        // Measured: the rear axle stays within 1.3 mm (pursuit) and 2.3 mm (preview) of the
-        // circle throughout.
-        assert!(worst_offset < 0.01, "{name}: {worst_offset}");
-    }
+    let (before, decel, worst_offset) = brake_in_turn(preview());
+    // Before the switch: holding 20 m/s takes a little throttle and no brake.
+    assert!(
+        before.throttle > 0.0 && before.throttle < 0.1 && before.brake == 0.0,
+        "{before:?}"
+    );
+    // Braking: 0.4 g plus about 0.15 m/s² of resistance. Measured: 4.070 m/s² between 9 s
+    // and 11 s (16.27 to 8.13 m/s).
+    assert!((decel - (0.4 * 9.81 + 0.15)).abs() < 0.05, "{decel}");
+    // Measured: the rear axle stays within 2.3 mm of the circle throughout.
+    assert!(worst_offset < 0.01, "{worst_offset}");
 }

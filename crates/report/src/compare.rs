@@ -138,36 +138,36 @@ impl Comparison {
     /// One row per mode: every index, then every index normalized by hard (`_norm`); empty
     /// where a run lacks the index.
     pub fn csv(&self) -> String {
-        let mut s = String::from("mode");
-        for (_, key, ..) in INDEXES {
-            let _ = write!(s, ",{key}");
-        }
-        s.push_str(",max_kick_n,valve_switches");
+        let mut header = vec!["mode".to_owned()];
+        header.extend(INDEXES.iter().map(|(_, key, ..)| (*key).to_owned()));
+        header.extend(["max_kick_n".to_owned(), "valve_switches".to_owned()]);
         for (_, key, ..) in INDEXES {
             let stem = key.trim_end_matches("_deg").trim_end_matches("_mps2");
-            let _ = write!(s, ",{stem}_norm");
+            header.push(format!("{stem}_norm"));
         }
-        s.push('\n');
+        let text = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+        let mut w = csv::WriterBuilder::new()
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_writer(Vec::new());
+        // Into memory, with one layout for every record: nothing can fail.
+        let _ = w.write_record(&header);
         for r in &self.rows {
-            s.push_str(r.mode.as_str());
-            for (_, _, _, abs, _) in INDEXES {
-                let _ = write!(
-                    s,
-                    ",{}",
-                    abs(&r.indexes).map_or(String::new(), |v| v.to_string())
-                );
-            }
-            let _ = write!(s, ",{},{}", r.indexes.max_kick_n, r.valve_switches());
-            for (_, _, _, _, rel) in INDEXES {
-                let _ = write!(
-                    s,
-                    ",{}",
-                    rel(&r.normalized).map_or(String::new(), |v| v.to_string())
-                );
-            }
-            s.push('\n');
+            let mut fields = vec![r.mode.clone()];
+            fields.extend(
+                INDEXES
+                    .iter()
+                    .map(|(_, _, _, abs, _)| text(abs(&r.indexes))),
+            );
+            fields.push(r.indexes.max_kick_n.to_string());
+            fields.push(r.valve_switches().to_string());
+            fields.extend(
+                INDEXES
+                    .iter()
+                    .map(|(_, _, _, _, rel)| text(rel(&r.normalized))),
+            );
+            let _ = w.write_record(&fields);
         }
-        s
+        String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
     }
 }
 

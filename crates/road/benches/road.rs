@@ -8,7 +8,7 @@ use airride_road::{
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 
-fn roads() -> Vec<(&'static str, Road)> {
+fn descs() -> Vec<(&'static str, RoadDesc)> {
     let flat = RoadDesc::Flat(FlatRoadDesc::default());
     let obstacles = RoadDesc::Obstacles(ObstacleRoadDesc {
         obstacles: (0..20)
@@ -22,10 +22,17 @@ fn roads() -> Vec<(&'static str, Road)> {
         ..Default::default()
     });
     vec![
-        ("flat", Road::new(&flat).expect("valid")),
-        ("obstacles", Road::new(&obstacles).expect("valid")),
-        ("iso8608_1km", Road::new(&random).expect("valid")),
+        ("flat", flat),
+        ("obstacles", obstacles),
+        ("iso8608_1km", random),
     ]
+}
+
+fn roads() -> Vec<(&'static str, Road)> {
+    descs()
+        .into_iter()
+        .map(|(name, desc)| (name, Road::new(&desc).expect("valid")))
+        .collect()
 }
 
 fn contact(c: &mut Criterion) {
@@ -41,5 +48,18 @@ fn contact(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, contact);
+/// Building each surface: sampling the profile into the height field (the ISO 8608 road's sum
+/// of cosines over every sample dominates).
+fn build(c: &mut Criterion) {
+    let mut group = c.benchmark_group("build");
+    group.sample_size(10);
+    for (name, desc) in descs() {
+        group.bench_function(name, |b| {
+            b.iter(|| Road::new(black_box(&desc)).expect("valid"))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, contact, build);
 criterion_main!(benches);

@@ -1,5 +1,7 @@
 //! ISO 8608 random road profiles synthesised from a seed by a sum of cosines.
 
+use std::f64::consts::{PI, TAU};
+
 use rand_chacha::ChaCha20Rng;
 use rand_core::{Rng, SeedableRng};
 
@@ -7,7 +9,6 @@ use crate::error::{
     RoadError, require, require_coordinate, require_non_negative, require_positive, require_spacing,
 };
 use crate::height_field::{GridSpec, RoadHeightField, SurfacePoint};
-use crate::portable_math::{cos_turns, nth_root_at_least_one};
 use crate::tracks::{Track, TrackLayout};
 
 /// ISO 8608 reference spatial frequency n0 (cycles/m).
@@ -143,9 +144,9 @@ impl TrackCorrelation {
 /// used for the right track. For each bin, in increasing frequency, a profile takes two
 /// `next_u64()`, converted as `u = (v >> 11)·2^−53 ∈ [0, 1)`: the frequency
 /// `n_k = e_k + u₁·(e_{k+1} − e_k)`, then the phase `ψ_k = 2π·u₂`. No distribution code of
-/// `rand` is involved and every operation (cosines included) is IEEE-exact arithmetic with
-/// no call into the platform math library, so a seed gives the same road, bit for bit, on
-/// every platform and toolchain.
+/// `rand` is involved, so a seed gives the same frequencies and phases on every platform;
+/// the road itself is the same bit for bit on one platform and build (the cosines are the
+/// standard library's, whose last bits may differ across platforms).
 ///
 /// # Two tracks
 ///
@@ -281,7 +282,7 @@ impl RandomProfile {
         let n0 = ISO8608_REFERENCE_SPATIAL_FREQUENCY_CYCLES_PER_M;
         let g0n0sq = class.displacement_psd_at_n0_m3() * n0 * n0;
         // `count` is bounded by MAX_SPECTRAL_COMPONENTS, so the conversion is exact.
-        let ratio = nth_root_at_least_one(n2 / n1, count as u32);
+        let ratio = (n2 / n1).powf(1.0 / count as f64);
         let mut lo = n1;
         let bins = (0..count)
             .map(|k| {
@@ -383,13 +384,14 @@ impl RandomProfile {
         let mut h = 0.0;
         for bin in &self.bins {
             let w = Self::wave(bin, source);
-            h += bin.amplitude_m * cos_turns(w.spatial_frequency_cycles_per_m * x + w.phase_turns);
+            h += bin.amplitude_m
+                * (TAU * (w.spatial_frequency_cycles_per_m * x + w.phase_turns)).cos();
         }
         h
     }
 
     /// One profile at every `xs[j]` into `out[j]`, with the same operations in the same order
-    /// as [`Self::sum_at`] (bin by bin, so the inner loop over x vectorises).
+    /// as [`Self::sum_at`] (bin by bin, one pass over x per wave).
     fn sum_into(&self, source: Source, xs: &[f64], out: &mut [f64]) {
         out.fill(0.0);
         for bin in &self.bins {
@@ -400,7 +402,7 @@ impl RandomProfile {
                 bin.amplitude_m,
             );
             for (h, &x) in out.iter_mut().zip(xs) {
-                *h += a * cos_turns(n * x + phase);
+                *h += a * (TAU * (n * x + phase)).cos();
             }
         }
     }
@@ -508,7 +510,7 @@ impl Iso8608RoadDesc {
             } else if s <= 0.0 {
                 0.0
             } else {
-                0.5 * (1.0 - cos_turns(0.5 * s / self.fade_length_m))
+                0.5 * (1.0 - (PI * (s / self.fade_length_m)).cos())
             }
         };
         let xs: Vec<f64> = (0..spec.columns).map(|j| spec.column_x_m(j)).collect();

@@ -57,9 +57,14 @@
 //! over N equal-ratio bins of the band `[n1, n2]`, `n_i` the bin's geometric-mean frequency
 //! and `A_i = √(2 G_d(n_i) Δn_i)`, which makes `Σ A_i²/2` equal the analytic variance
 //! `G_d(n0)·n0²·(1/n1 − 1/n2)` (class C over 0.05–10 cycles/m: σ ≈ 7.1 mm). The phases come
-//! from a seeded ChaCha20 stream converted to `[0, 2π)` by plain bit arithmetic, and every
-//! cosine is evaluated with IEEE-exact operations, so a seed gives the same road bit for bit
-//! on every platform. The right track is `ρ·h_L + √(1 − ρ²)·h_I`.
+//! from a seeded ChaCha20 stream converted to `[0, 2π)` by plain bit arithmetic. The right
+//! track is `ρ·h_L + √(1 − ρ²)·h_I`.
+//!
+//! # Determinism
+//!
+//! A description (seed included) gives the same road bit for bit on one platform and build,
+//! whatever the number of threads, but not across platforms: the cosines and powers are the
+//! standard library's, whose last bits depend on the platform's math library.
 //!
 //! This crate knows nothing of vehicles, files or logging.
 
@@ -69,7 +74,6 @@ mod flat;
 mod height_field;
 mod iso8608;
 mod obstacles;
-mod portable_math;
 mod tracks;
 
 pub use contact::{RAY_START_CLEARANCE_M, Road, RoadContact, RoadDesc};

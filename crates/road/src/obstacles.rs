@@ -1,8 +1,9 @@
 //! Discrete obstacles on a flat base: bumps, potholes and steps on one or both wheel tracks.
 
+use std::f64::consts::TAU;
+
 use crate::error::{RoadError, require, require_coordinate, require_positive, require_spacing};
 use crate::height_field::{GridSpec, RoadHeightField, SurfacePoint};
-use crate::portable_math::cos_turns;
 use crate::tracks::{Track, TrackLayout, TrackSelection};
 
 /// How a bump or a pothole rises along x.
@@ -201,7 +202,7 @@ fn unit_shape(profile: LongitudinalProfile, start_x_m: f64, length_m: f64, x: f6
         return 0.0;
     }
     match profile {
-        LongitudinalProfile::Cosine => 0.5 * (1.0 - cos_turns((x - start_x_m) / length_m)),
+        LongitudinalProfile::Cosine => 0.5 * (1.0 - (TAU * ((x - start_x_m) / length_m)).cos()),
         LongitudinalProfile::Rectangular => 1.0,
     }
 }

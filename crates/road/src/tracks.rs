@@ -1,9 +1,10 @@
 //! The two wheel tracks of a lane and how heights vary across the road (along y).
 
+use std::f64::consts::PI;
+
 use crate::error::{
     RoadError, require, require_coordinate, require_non_negative, require_positive,
 };
-use crate::portable_math::cos_turns;
 
 /// One of the two wheel tracks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -148,7 +149,7 @@ impl TrackLayout {
         } else if outside >= self.edge_width_m {
             0.0
         } else {
-            0.5 * (1.0 + cos_turns(0.5 * outside / self.edge_width_m))
+            0.5 * (1.0 + (PI * (outside / self.edge_width_m)).cos())
         }
     }
 

@@ -183,8 +183,10 @@ fn same_seed_same_road_bit_for_bit() {
     assert_ne!(bits(ha), bits(hc));
 }
 
-/// Fixed samples of one seed: the stream, its conversion and the IEEE-only cosines must not
-/// change between versions or platforms.
+/// Fixed samples of one seed: the stream and its conversion must not change between versions
+/// or platforms. The cosines are the platform's, so the samples are compared to within
+/// round-off: 1e-14 m, against 1e-16 m measured and millimetres for a changed stream or
+/// conversion.
 #[test]
 fn golden_samples() {
     let road = short(42, TrackCorrelation::Partial(0.5));
@@ -198,8 +200,10 @@ fn golden_samples() {
         right[2000],
         right[3999],
     ];
-    let expected: [u64; 6] = GOLDEN;
-    assert_eq!(bits(&got), expected.to_vec(), "{got:?}");
+    for (got, golden) in got.into_iter().zip(GOLDEN) {
+        let golden = f64::from_bits(golden);
+        assert!((got - golden).abs() <= 1e-14, "{got:e} vs {golden:e}");
+    }
 }
 
 const GOLDEN: [u64; 6] = [

@@ -18,10 +18,6 @@ pub struct EcuSignals {
     pub ax_mps2: f64,
     /// Lateral acceleration, gravity removed by the stroke-based roll [m/s²].
     pub ay_mps2: f64,
-    /// Roll estimated from the strokes [rad], positive right side down.
-    pub roll_estimate_rad: f64,
-    /// Pitch estimated from the strokes [rad], positive nose down.
-    pub pitch_estimate_rad: f64,
     /// Steering-wheel rate [rad/s].
     pub steering_wheel_rate_radps: f64,
 }
@@ -61,8 +57,6 @@ impl EcuState {
         EcuSignals {
             ax_mps2: ax,
             ay_mps2: ay,
-            roll_estimate_rad: roll,
-            pitch_estimate_rad: pitch,
             steering_wheel_rate_radps: rate,
         }
     }

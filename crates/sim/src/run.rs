@@ -664,14 +664,12 @@ fn build_driver(
                 params.preview_min_m = *v;
             }
             if let Some(v) = lookahead_time_secs {
-                params.preview_time_s = *v;
+                params.preview_time_secs = *v;
             }
             if let Some(v) = steering_lag_secs {
-                params.lag_time_constant_s = *v;
+                params.lag_time_constant_secs = *v;
             }
-            let follower = PreviewDriver::new(params)
-                .map_err(err("driver.steering"))?
-                .into();
+            let follower = PreviewDriver::new(params).map_err(err("driver.steering"))?;
             driver_path = Some(route.clone());
             LateralControl::FollowPath {
                 path: route,

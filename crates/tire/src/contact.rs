@@ -1,6 +1,5 @@
 //! One tire–road contact advanced in time: inputs, outputs and [`step`].
 
-use crate::elementary::atan;
 use crate::magic_formula::LoadPoint;
 use crate::params::TireParams;
 use crate::relaxation::{TireState, advance, limit_to_sliding, low_speed_weight};
@@ -66,22 +65,22 @@ pub struct TireForces {
     pub slip_angle_rad: f64,
 }
 
-/// Advances the relaxation state by `dt_s` and returns the contact forces at the end of
+/// Advances the relaxation state by `dt_secs` and returns the contact forces at the end of
 /// the step.
 ///
 /// The load comes from [`radial_load_n`]; without load (tire off the road, or the damper
 /// fully unloading it) all outputs are zero and the state is reset to relaxed, since an
 /// unloaded tread carries no deflection. Otherwise the deflections are advanced exactly
-/// with the step's velocities held (stable for any `dt_s` and speed, see
+/// with the step's velocities held (stable for any `dt_secs` and speed, see
 /// [`TireState`]), and the Magic Formula is evaluated at the transient slips.
-/// A non-positive or NaN `dt_s` leaves the state unchanged.
+/// A non-positive or NaN `dt_secs` leaves the state unchanged.
 ///
 /// Allocation-free; the outputs are finite for finite inputs.
 pub fn step(
     params: &TireParams,
     state: &mut TireState,
     input: &ContactInput,
-    dt_s: f64,
+    dt_secs: f64,
 ) -> TireForces {
     let fz = radial_load_n(params, input.penetration_m, input.penetration_rate_mps);
     let Some(point) = LoadPoint::new(
@@ -93,7 +92,7 @@ pub fn step(
         *state = TireState::default();
         return TireForces::default();
     };
-    let dt = if dt_s > 0.0 { dt_s } else { 0.0 };
+    let dt = if dt_secs > 0.0 { dt_secs } else { 0.0 };
 
     let vx = input.longitudinal_velocity_mps;
     let speed = vx.abs();
@@ -144,6 +143,6 @@ pub fn step(
             input.penetration_m,
         ),
         slip_ratio: kappa,
-        slip_angle_rad: atan(tan_alpha),
+        slip_angle_rad: tan_alpha.atan(),
     }
 }

@@ -1,6 +1,9 @@
 //! Magic Formula tire with combined slip, relaxation and a radial spring: pure physics.
 //!
 //! Plain functions over plain `Copy` structs: no I/O, no allocation, no global state.
+//! Deterministic on one platform and build: the same inputs give bit-identical outputs
+//! whatever the number of threads, but not across platforms (the trigonometry is the
+//! standard library's, whose last bits depend on the platform's math library).
 //! SI units throughout (N, m, rad, s); names carry the unit where it is not obvious.
 //!
 //! # Model
@@ -80,7 +83,6 @@
 #![warn(missing_docs)]
 
 mod contact;
-mod elementary;
 mod error;
 mod magic_formula;
 mod params;

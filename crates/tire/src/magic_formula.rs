@@ -10,7 +10,6 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use crate::elementary::{atan, cos, sin};
 use crate::params::{LateralCoefficients, LongitudinalCoefficients, MagicFormulaParams};
 
 /// Small force added to C·D in B = K / (C·D + ε), with the sign of D, so that B stays
@@ -130,7 +129,7 @@ impl<'a> LoadPoint<'a> {
         // wait for the load.
         let inv_fz0 = 1.0 / fz0;
         let dfz = (fz - fz0) * inv_fz0;
-        let gamma = sin(camber_rad);
+        let gamma = camber_rad.sin();
         let gamma_sq = gamma * gamma;
 
         let mu_road = road_friction.max(0.0);
@@ -232,11 +231,11 @@ impl<'a> LoadPoint<'a> {
         // Pure slip.
         let kappa_x = kappa + self.shx;
         let ex = (self.ex * (1.0 - lon.pex4 * sign(kappa_x))).min(1.0);
-        let fx0 = self.dx * sin(self.cx * atan(shape(self.bx * kappa_x, ex))) + self.svx;
+        let fx0 = self.dx * (self.cx * shape(self.bx * kappa_x, ex).atan()).sin() + self.svx;
 
         let alpha_y = tan_alpha + self.shy;
         let ey = (self.ey * (1.0 - self.ey_asymmetry * sign(alpha_y))).min(1.0);
-        let fy0 = self.dy * sin(self.cy * atan(shape(self.by * alpha_y, ey))) + self.svy;
+        let fy0 = self.dy * (self.cy * shape(self.by * alpha_y, ey).atan()).sin() + self.svy;
 
         // Weighting of Fx by slip angle. cos(atan x) = 1 / sqrt(1 + x²).
         let bxa = self.bxa_base / hypot_one(lon.rbx2 * kappa);
@@ -246,8 +245,8 @@ impl<'a> LoadPoint<'a> {
         // Weighting of Fy by slip ratio, plus the κ-induced side force.
         let byk = self.byk_base / hypot_one(lat.rby2 * (tan_alpha - lat.rby3));
         let gyk = weighting(byk, lat.rcy1, self.eyk, kappa + self.shyk, self.shyk);
-        let svyk =
-            self.dvyk / hypot_one(lat.rvy4 * tan_alpha) * sin(lat.rvy5 * atan(lat.rvy6 * kappa));
+        let svyk = self.dvyk / hypot_one(lat.rvy4 * tan_alpha)
+            * (lat.rvy5 * (lat.rvy6 * kappa).atan()).sin();
         let fy = gyk * fy0 + svyk;
 
         SlipForces {
@@ -265,7 +264,7 @@ fn degressive(lambda_mu: f64) -> f64 {
 /// The Magic Formula's inner argument x − E (x − atan x), with x bounded.
 fn shape(x: f64, e: f64) -> f64 {
     let x = x.clamp(-MAX_SHAPE_ARGUMENT, MAX_SHAPE_ARGUMENT);
-    if e == 0.0 { x } else { x - e * (x - atan(x)) }
+    if e == 0.0 { x } else { x - e * (x - x.atan()) }
 }
 
 /// Combined-slip weighting cos(C atan(shape(B s))) / cos(C atan(shape(B s_h))), held at
@@ -273,7 +272,7 @@ fn shape(x: f64, e: f64) -> f64 {
 #[inline]
 fn weighting(b: f64, c: f64, e: f64, shifted_slip: f64, shift: f64) -> f64 {
     let g0 = normaliser(c, e, b * shift);
-    let g = cos(c * atan(shape(b * shifted_slip, e)));
+    let g = (c * shape(b * shifted_slip, e).atan()).cos();
     (g / g0.max(MIN_WEIGHTING_NORMALISER)).max(0.0)
 }
 
@@ -294,7 +293,7 @@ fn normaliser(c: f64, e: f64, x: f64) -> f64 {
     let w = c * atan_x;
     let series_converged = e == 0.0 && x.abs() < 0.1 && w.abs() < 0.2;
     if !series_converged {
-        return cos(c * atan(shape(x, e)));
+        return (c * shape(x, e).atan()).cos();
     }
     let w2 = w * w;
     1.0 - w2
@@ -359,7 +358,7 @@ mod tests {
             let x = f64::from(i) * 1e-4;
             for c in [0.5, 1.081, 1.092, 1.9, 3.0] {
                 for e in [0.0, -1.0, 0.5] {
-                    let general = cos(c * atan(shape(x, e)));
+                    let general = (c * shape(x, e).atan()).cos();
                     let got = normaliser(c, e, x);
                     assert!(
                         (got - general).abs() <= 4e-16,

@@ -1,7 +1,5 @@
 //! First-order (stretched-string) relaxation of the contact slips; see [`TireState`].
 
-use crate::elementary::cos;
-
 /// Relaxation state of one tire: slip-equivalent tread deflections, m.
 ///
 /// Plain `Copy` data, part of the simulator state. `Default` is the relaxed tire.
@@ -51,8 +49,8 @@ pub struct TireState {
 
 /// Advances `σ dq/dt + speed q = σ drive` by `dt` exactly, with `speed ≥ 0` and `drive`
 /// held constant over the step.
-pub(crate) fn advance(q: f64, drive_mps: f64, speed_mps: f64, length_m: f64, dt_s: f64) -> f64 {
-    let x = speed_mps * dt_s * (1.0 / length_m);
+pub(crate) fn advance(q: f64, drive_mps: f64, speed_mps: f64, length_m: f64, dt_secs: f64) -> f64 {
+    let x = speed_mps * dt_secs * (1.0 / length_m);
     // gain = (1 − e^(−x)) / x, decay = e^(−x).
     let (decay, gain) = if x < 0.125 {
         // Usual simulation steps (x = |Vx| dt / σ ≈ 0.08 at 25 m/s, 1 ms, σ = 0.3 m):
@@ -63,7 +61,7 @@ pub(crate) fn advance(q: f64, drive_mps: f64, speed_mps: f64, length_m: f64, dt_
         let decay_minus_one = (-x).exp_m1();
         (1.0 + decay_minus_one, -decay_minus_one / x)
     };
-    q * decay + drive_mps * dt_s * gain
+    q * decay + drive_mps * dt_secs * gain
 }
 
 /// (1 − e^(−x)) / x = Σ (−x)ⁿ / (n + 1)! for 0 ≤ x < 0.125, to n = 10 (Estrin's scheme).
@@ -117,7 +115,7 @@ pub(crate) fn limit_to_sliding(
 /// raised-cosine transition.
 pub(crate) fn low_speed_weight(speed_mps: f64, fade_speed_mps: f64) -> f64 {
     if speed_mps < fade_speed_mps {
-        0.5 * (1.0 + cos(std::f64::consts::PI * speed_mps / fade_speed_mps))
+        0.5 * (1.0 + (std::f64::consts::PI * speed_mps / fade_speed_mps).cos())
     } else {
         0.0
     }
