@@ -25,28 +25,14 @@
 
 use std::error::Error;
 use std::path::Path;
-use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::ReportError;
 
-/// The font family every text element uses (registered from the bundled TTF), as in `plot`.
-const FONT: &str = "sans-serif";
-static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-static REGISTER: Once = Once::new();
-
-/// Registers the bundled font under [`FONT`] (once per process; registering it again, as
-/// `plot` also does, replaces it with the same font).
-fn register_font() {
-    REGISTER.call_once(|| {
-        // The bundled file is a valid TTF; a failure would show as missing text, not a crash.
-        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES);
-    });
-}
+use crate::plot::{FONT, register_font};
 
 /// Colour of a cell at 1.0 (as good as the reference).
 pub const NEUTRAL: RGBColor = RGBColor(255, 255, 255);

@@ -13,14 +13,14 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::ReportError;
 
 /// The font family every text element uses (registered from the bundled TTF).
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
 type DrawResult = Result<(), Box<dyn Error>>;
 
 /// Registers the bundled font under [`FONT`] (once per process).
-fn register_font() {
+pub(crate) fn register_font() {
     REGISTER.call_once(|| {
         // The bundled file is a valid TTF; a failure would show as missing text, not a crash.
         let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES);
