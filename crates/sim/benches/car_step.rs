@@ -37,7 +37,7 @@ fn main() {
     // Whole runs, best of five (the machine is shared; the minimum is the least disturbed).
     let mut best = Duration::MAX;
     for _ in 0..5 {
-        let mut sim = Simulation::new(Arc::clone(&model)).expect("builds");
+        let mut sim = Simulation::new(Arc::clone(&model));
         let started = Instant::now();
         while !sim.is_finished() {
             std::hint::black_box(sim.step().expect("runs"));
@@ -55,7 +55,7 @@ fn main() {
     );
 
     // One profiled run: where the time goes.
-    let mut sim = Simulation::new(Arc::clone(&model)).expect("builds");
+    let mut sim = Simulation::new(Arc::clone(&model));
     let mut clock = WallClock {
         last: Instant::now(),
         totals: [Duration::ZERO; 7],

@@ -191,7 +191,7 @@ fn larger(a: f64, b: f64) -> f64 {
 impl Simulation {
     /// Places the car at rest on its springs at the scenario's start, rolling at the initial
     /// speed.
-    pub fn new(run: Arc<RunModel>) -> Result<Self, SimError> {
+    pub fn new(run: Arc<RunModel>) -> Self {
         let vehicle = &run.vehicle;
         let init = run.initial;
         let ground_m = run
@@ -273,7 +273,7 @@ impl Simulation {
         sim.readings = sim
             .sensors
             .read(&sim.run.vehicle, &sim.kin, 0.0, 0.0, sim.run.step_secs);
-        Ok(sim)
+        sim
     }
 
     /// The run this simulation executes.

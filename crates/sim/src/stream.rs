@@ -57,13 +57,13 @@ pub type Flow = ControlFlow<()>;
 /// every step (`step` counts from 1) with the state the record describes.
 ///
 /// # Errors
-/// [`StreamError::Sim`] when the simulation cannot be built or fails at a step;
+/// [`StreamError::Sim`] when the simulation fails at a step;
 /// [`StreamError::Observer`] when `observe` fails. Either way nothing of the run is returned.
 pub fn run<E>(
     model: &Arc<RunModel>,
     observe: impl FnMut(u64, &StepRecord, &Simulation) -> Result<Flow, E>,
 ) -> Result<Streamed, StreamError<E>> {
-    let sim = Simulation::new(Arc::clone(model)).map_err(StreamError::Sim)?;
+    let sim = Simulation::new(Arc::clone(model));
     run_simulation(sim, observe)
 }
 
