@@ -4,6 +4,7 @@
 //! arguments, prints and sets exit codes.
 
 pub mod batch;
+pub mod bench;
 pub mod check;
 pub mod interrupt;
 pub mod outputs;

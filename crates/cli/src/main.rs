@@ -186,6 +186,21 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Measure what a step costs on this machine: µs per step by stage, every bundled
+    /// scenario's real-time factor, the two-core suite speed-up, each recording format's
+    /// overhead and the peak memory.
+    #[command(
+        after_help = "Examples:\n  airride bench\n  airride bench --json > bench.json\n\n\
+        Takes about a minute; wall-clock figures, so run it on an idle machine."
+    )]
+    Bench {
+        /// The bundled scenarios' directory.
+        #[arg(long, default_value = "scenarios")]
+        scenarios: PathBuf,
+        /// Print the figures as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// List the valve strategies, their parameters (`[controller]` keys) and defaults.
     #[command(
         after_help = "Examples:\n  airride strategies\n  airride strategies --json\n\n\
@@ -490,6 +505,24 @@ fn main() -> ExitCode {
             jobs,
             out,
         } => run_suite(&suite, valves, &overrides, jobs, &out),
+        Command::Bench { scenarios, json } => {
+            let scratch =
+                std::env::temp_dir().join(format!("airride-bench-{}", std::process::id()));
+            match airride_cli::bench::run(&scenarios, &scratch) {
+                Ok(report) if json => match serde_json::to_string_pretty(&report) {
+                    Ok(text) => print_text(&(text + "\n")),
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        ExitCode::from(1)
+                    }
+                },
+                Ok(report) => print_text(&report.text()),
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
         Command::Strategies { json } => strategies(&Registry::bundled(), json),
         Command::Check { files } => check(files),
         Command::Compare {
