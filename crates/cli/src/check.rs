@@ -18,6 +18,8 @@ pub enum FileKind {
     Vehicle,
     /// A URDF (`.urdf`, or XML content).
     Urdf,
+    /// A maneuver suite (it lists `[[scenario]]`s).
+    Suite,
 }
 
 impl FileKind {
@@ -27,6 +29,7 @@ impl FileKind {
             FileKind::Scenario => "scenario",
             FileKind::Vehicle => "vehicle",
             FileKind::Urdf => "urdf",
+            FileKind::Suite => "suite",
         }
     }
 }
@@ -37,7 +40,8 @@ impl FileKind {
 /// ([`VehicleModel::problems`], [`RunModel::problems`]: the URDF, the physics parameters, the
 /// road, the driver, every valve mode's controller). A scenario's vehicle file is checked with
 /// it. A URDF (`.urdf`, or text starting with `<`): its size, XML depth, structure and mass
-/// properties, and its meshes.
+/// properties, and its meshes. A suite (a TOML file with `[[scenario]]`s): its own fields and
+/// strategies, then every scenario it lists.
 pub fn check_file(path: &Path) -> (Option<FileKind>, Vec<String>) {
     let text = match read_text(path, MAX_FILE_BYTES) {
         Ok(t) => t,
@@ -63,6 +67,8 @@ pub fn check_file(path: &Path) -> (Option<FileKind>, Vec<String>) {
     };
     if table.contains_key("vehicle") {
         (Some(FileKind::Scenario), check_scenario(path, &table))
+    } else if table.contains_key("scenario") {
+        (Some(FileKind::Suite), check_suite(path))
     } else if table.contains_key("urdf") {
         let messages = match check_vehicle(path, &table) {
             Ok(_) => Vec::new(),
@@ -78,6 +84,27 @@ pub fn check_file(path: &Path) -> (Option<FileKind>, Vec<String>) {
             )],
         )
     }
+}
+
+/// A suite's problems: its own (fields, missing or repeated scenarios, unknown strategies),
+/// then every problem of every scenario it lists.
+fn check_suite(path: &Path) -> Vec<String> {
+    let suite = match crate::suite::Suite::load(path) {
+        Ok(s) => s,
+        Err(e) => return vec![e],
+    };
+    let registry = airride_sim::Registry::bundled();
+    let mut problems: Vec<String> = suite
+        .valves
+        .iter()
+        .filter(|v| registry.get(v).is_none())
+        .map(|v| format!("{}: valves: {}", path.display(), registry.unknown(v)))
+        .collect();
+    for (scenario, _) in &suite.scenarios {
+        let (_, found) = check_file(scenario);
+        problems.extend(found);
+    }
+    problems
 }
 
 fn messages(problems: impl IntoIterator<Item = impl ToString>) -> Vec<String> {

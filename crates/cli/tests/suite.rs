@@ -102,3 +102,30 @@ fn the_bundled_suites_load() {
         );
     }
 }
+
+#[test]
+fn check_takes_a_suite_and_names_its_problems() {
+    use airride_cli::check::{FileKind, check_file};
+    let (kind, problems) = check_file(&root().join("suites/handling.toml"));
+    assert_eq!(
+        (kind, problems.len()),
+        (Some(FileKind::Suite), 0),
+        "{problems:?}"
+    );
+    let dir = temp_dir("check");
+    let bump = root().join("scenarios/bump.toml");
+    let file = write_suite(
+        &dir,
+        &format!(
+            "name = \"x\"\nvalves = [\"hard\", \"fast\"]\n[[scenario]]\npath = \"{}\"\n",
+            bump.display()
+        ),
+    );
+    let (kind, problems) = check_file(&file);
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(kind, Some(FileKind::Suite));
+    assert!(
+        problems.len() == 1 && problems[0].contains("`fast`") && problems[0].contains("valves"),
+        "{problems:?}"
+    );
+}
