@@ -469,26 +469,12 @@ pub fn run_all(
     recording: &Recording,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Vec<Row> {
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let mut slots: Vec<Option<Row>> = vec![None; combos.len()];
-    let results = std::sync::Mutex::new(&mut slots);
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.max(1).min(combos.len().max(1)) {
-            scope.spawn(|| {
-                loop {
-                    if crate::interrupt::requested().is_some() {
-                        break;
-                    }
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(c) = combos.get(i) else { break };
-                    let row = run_one(c, base_overrides, out, recording);
-                    results.lock().expect("no worker panics holding the lock")[i] = Some(row);
-                    progress(done.fetch_add(1, Ordering::Relaxed) + 1);
-                }
-            });
-        }
-    });
+    let slots = run_indexed(
+        combos,
+        jobs,
+        |c| run_one(c, base_overrides, out, recording),
+        progress,
+    );
     let signal = crate::interrupt::requested();
     slots
         .into_iter()
@@ -507,6 +493,38 @@ pub fn run_all(
             })
         })
         .collect()
+}
+
+/// Runs `work` on every item on `jobs` threads (a shared counter hands out the items) and
+/// returns the results in the items' order, whatever the number of threads; after an
+/// interrupt no new item starts, and those not run are `None`. `progress(done)` is called
+/// (from the worker threads) after each item.
+pub(crate) fn run_indexed<T: Sync, R: Send>(
+    items: &[T],
+    jobs: usize,
+    work: impl Fn(&T) -> R + Sync,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Vec<Option<R>> {
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let slots = std::sync::Mutex::new((0..items.len()).map(|_| None).collect::<Vec<_>>());
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.clamp(1, items.len().max(1)) {
+            scope.spawn(|| {
+                loop {
+                    if crate::interrupt::requested().is_some() {
+                        break;
+                    }
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(item) = items.get(i) else { break };
+                    let result = work(item);
+                    slots.lock().expect("no worker panics holding the lock")[i] = Some(result);
+                    progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+                }
+            });
+        }
+    });
+    slots.into_inner().expect("no worker panicked")
 }
 
 /// FNV-1a, 64 bits (offset basis 0xcbf29ce484222325, prime 0x100000001b3).

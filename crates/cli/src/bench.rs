@@ -6,9 +6,9 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
-use airride_sim::{Registry, RunModel, Simulation, Stage, StageClock, stream};
+use airride_sim::{Registry, RunModel, Simulation, StageTimes, stream};
 use serde::Serialize;
 
 use crate::runner::{Outputs, simulate};
@@ -69,24 +69,6 @@ impl Machine {
     }
 }
 
-struct WallClock {
-    last: Instant,
-    totals: [Duration; 7],
-}
-
-impl StageClock for WallClock {
-    fn start(&mut self) {
-        self.last = Instant::now();
-    }
-    fn lap(&mut self, stage: Stage) {
-        let now = Instant::now();
-        if let Some(i) = Stage::ALL.iter().position(|s| *s == stage) {
-            self.totals[i] += now - self.last;
-        }
-        self.last = now;
-    }
-}
-
 /// The peak resident set of this process (`VmHWM`) [MB], on Linux.
 pub fn peak_rss_mb() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -140,16 +122,12 @@ pub fn run(scenarios_dir: &Path, scratch: &Path) -> Result<BenchReport, String> 
         best = best.min(secs);
     }
     let mut sim = Simulation::new(Arc::clone(&model));
-    let mut clock = WallClock {
-        last: Instant::now(),
-        totals: [Duration::ZERO; 7],
-    };
+    let mut clock = StageTimes::default();
     while !sim.is_finished() {
         sim.step_with(&mut clock).map_err(|e| e.to_string())?;
     }
-    let stages_us = Stage::ALL
-        .iter()
-        .zip(clock.totals)
+    let stages_us = clock
+        .totals()
         .map(|(s, t)| (s.name().to_owned(), t.as_secs_f64() * 1e6 / steps))
         .collect();
 

@@ -23,7 +23,6 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use airride_control::{CornerMode, Registry};
 use airride_sim::indexes::RunIndexes;
@@ -185,28 +184,13 @@ pub fn run(
         .iter()
         .flat_map(|(p, _)| strategies.iter().map(move |s| (p.as_path(), s.as_str())))
         .collect();
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let slots = std::sync::Mutex::new(vec![None; combos.len()]);
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.clamp(1, combos.len().max(1)) {
-            scope.spawn(|| {
-                loop {
-                    if crate::interrupt::requested().is_some() {
-                        break;
-                    }
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(&(scenario, strategy)) = combos.get(i) else {
-                        break;
-                    };
-                    let row = run_one(scenario, strategy, overrides, registry);
-                    slots.lock().expect("no worker panics holding the lock")[i] = Some(row);
-                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, combos.len());
-                }
-            });
-        }
-    });
-    let slots = slots.into_inner().expect("no worker panicked");
+    let total = combos.len();
+    let slots = crate::batch::run_indexed(
+        &combos,
+        jobs,
+        |&(scenario, strategy)| run_one(scenario, strategy, overrides, registry),
+        &|done| progress(done, total),
+    );
     slots
         .into_iter()
         .zip(&combos)
@@ -363,8 +347,7 @@ fn ratio(value: Option<f64>, reference: Option<f64>) -> Option<f64> {
 
 /// The row of `strategy` on the scenario of `row`.
 fn reference<'a>(rows: &'a [SuiteRow], row: &SuiteRow, strategy: &str) -> Option<&'a SuiteRow> {
-    rows.iter()
-        .find(|r| r.scenario == row.scenario && r.strategy == strategy && r.status == "ok")
+    reference_row(rows, &row.scenario, strategy)
 }
 
 fn num(x: Option<f64>) -> String {
@@ -517,9 +500,7 @@ fn heatmap_values(
             strategies
                 .iter()
                 .map(|strategy| {
-                    let row = rows.iter().find(|r| {
-                        &r.scenario == scenario && &r.strategy == strategy && r.status == "ok"
-                    })?;
+                    let row = reference_row(rows, scenario, strategy)?;
                     let base = reference_row(rows, scenario, reference)?;
                     ratio(get(&row.metrics), get(&base.metrics))
                 })
@@ -528,6 +509,7 @@ fn heatmap_values(
         .collect()
 }
 
+/// The successful row of `strategy` on `scenario`.
 fn reference_row<'a>(rows: &'a [SuiteRow], scenario: &str, strategy: &str) -> Option<&'a SuiteRow> {
     rows.iter()
         .find(|r| r.scenario == scenario && r.strategy == strategy && r.status == "ok")

@@ -7,27 +7,7 @@ use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use airride_sim::{RunModel, Simulation, Stage, StageClock};
-
-struct WallClock {
-    last: Instant,
-    totals: [Duration; 7],
-}
-
-impl StageClock for WallClock {
-    fn start(&mut self) {
-        self.last = Instant::now();
-    }
-    fn lap(&mut self, stage: Stage) {
-        let now = Instant::now();
-        let i = Stage::ALL
-            .iter()
-            .position(|s| *s == stage)
-            .expect("a stage");
-        self.totals[i] += now - self.last;
-        self.last = now;
-    }
-}
+use airride_sim::{RunModel, Simulation, StageTimes};
 
 fn main() {
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/step-steer.toml");
@@ -56,16 +36,13 @@ fn main() {
 
     // One profiled run: where the time goes.
     let mut sim = Simulation::new(Arc::clone(&model));
-    let mut clock = WallClock {
-        last: Instant::now(),
-        totals: [Duration::ZERO; 7],
-    };
+    let mut clock = StageTimes::default();
     while !sim.is_finished() {
         std::hint::black_box(sim.step_with(&mut clock).expect("runs"));
     }
-    let total: f64 = clock.totals.iter().map(Duration::as_secs_f64).sum();
+    let total: f64 = clock.totals().map(|(_, t)| t.as_secs_f64()).sum();
     println!("  split (profiled run, timer overhead included):");
-    for (stage, t) in Stage::ALL.iter().zip(clock.totals) {
+    for (stage, t) in clock.totals() {
         let us = t.as_secs_f64() * 1e6 / f64::from(steps);
         println!(
             "    {:<18} {us:6.2} µs  {:5.1} %",

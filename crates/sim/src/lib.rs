@@ -34,7 +34,7 @@ pub use powertrain::{WheelTorques, steer_angles, wheel_torques};
 pub use record::{CornerRecord, StepRecord};
 pub use run::{InitialState, RunModel, ValvePolicy};
 pub use sensors::SensorReadings;
-pub use simulation::{EcuSample, Limits, NoClock, Simulation, Stage, StageClock};
+pub use simulation::{EcuSample, Limits, NoClock, Simulation, Stage, StageClock, StageTimes};
 pub use stream::{Flow, StreamError, Streamed};
 pub use summary::{RunSummary, Summarizer};
 pub use tires::TireContact;

@@ -83,6 +83,41 @@ pub trait StageClock {
     fn lap(&mut self, stage: Stage);
 }
 
+/// A [`StageClock`] that adds up the wall time of each stage over the steps it times (for
+/// benchmarks; reading the clock costs time of its own).
+#[derive(Debug, Clone, Copy)]
+pub struct StageTimes {
+    last: std::time::Instant,
+    totals: [std::time::Duration; 7],
+}
+
+impl Default for StageTimes {
+    fn default() -> Self {
+        Self {
+            last: std::time::Instant::now(),
+            totals: [std::time::Duration::ZERO; 7],
+        }
+    }
+}
+
+impl StageTimes {
+    /// Each stage with the time spent in it so far, in [`Stage::ALL`] order.
+    pub fn totals(&self) -> impl Iterator<Item = (Stage, std::time::Duration)> + '_ {
+        Stage::ALL.into_iter().zip(self.totals)
+    }
+}
+
+impl StageClock for StageTimes {
+    fn start(&mut self) {
+        self.last = std::time::Instant::now();
+    }
+    fn lap(&mut self, stage: Stage) {
+        let now = std::time::Instant::now();
+        self.totals[stage as usize] += now - self.last;
+        self.last = now;
+    }
+}
+
 /// The clock of ordinary runs: does nothing.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NoClock;
