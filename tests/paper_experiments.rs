@@ -14,9 +14,33 @@ use support::*;
 /// slider with its strut on the joint (roll and pitch centres on the ground), no anti-roll bars.
 const SLIDERS: &str = "../vehicles/sedan-sliders.toml";
 
+/// `multichamber` calibrated for the slider car (README, "Results on the full car"): the
+/// steering lead at 2 rad/s and 3° past the centre, the re-close after t_min, no kick cap and
+/// no confirmation by the load. The bundled defaults are the sedan's: on the slider car, whose
+/// springs carry all of the load transfer, they wait for 10.5° and keep 11 % of the gain.
+const SLIDER_CALIBRATION: [(&str, &str); 6] = [
+    ("controller.steering_lead_min_rate_radps", "2"),
+    ("controller.steering_lead_min_angle_deg", "3"),
+    ("controller.inversion_open_secs", "0"),
+    ("controller.kick_cap_n", "inf"),
+    ("controller.kick_rate_n_per_m", "45000"),
+    ("controller.lead_confirm", "false"),
+];
+
 /// The bundled scenario on the slider car.
 fn run_mode(scenario: &str, mode: &str) -> RunIndexes {
     run_mode_on(SLIDERS, scenario, mode)
+}
+
+/// The bundled scenario on the slider car, `multichamber` with the slider car's calibration.
+fn run_slider_calibrated(scenario: &str) -> RunIndexes {
+    let mut set = vec![("vehicle", SLIDERS)];
+    set.extend(SLIDER_CALIBRATION);
+    let model = load(&bundled(scenario), &set)
+        .with_valves("multichamber")
+        .expect("mode compiles");
+    let dt = model.step_secs;
+    indexes::compute(&run(model).expect("runs"), dt)
 }
 
 /// The bundled scenario on `vehicle` (a path relative to `scenarios/`).
@@ -30,7 +54,7 @@ fn run_mode_on(vehicle: &str, scenario: &str, mode: &str) -> RunIndexes {
 }
 
 #[test]
-fn every_controller_keeps_the_minimum_switching_interval_on_every_corner() {
+fn every_controller_keeps_its_minimum_switching_interval_on_every_corner() {
     for scenario in [
         "paper-chicane",
         "paper-braking",
@@ -39,10 +63,13 @@ fn every_controller_keeps_the_minimum_switching_interval_on_every_corner() {
     ] {
         for mode in Registry::bundled().names() {
             let ix = run_mode(scenario, mode);
+            // t_min = 100 ms between any two changes, but `multichamber` re-closes an inversion
+            // opening after its own 40 ms (`inversion_open_secs`).
+            let floor = if mode == "multichamber" { 0.04 } else { 0.1 };
             for c in Corner::ALL {
                 if let Some(min) = ix.switches[c].min_interval_secs {
                     assert!(
-                        min >= 0.1 - 1e-9,
+                        min >= floor - 1e-9,
                         "{scenario} {}: {c} switched {min:.4} s apart",
                         mode
                     );
@@ -74,16 +101,20 @@ fn chicane_multichamber_rolls_less_than_the_passive_hard_car() {
         .j_roll_rad
         .expect("held phases");
     let hard_ix = run_mode("paper-chicane", "hard");
-    let multi = run_mode("paper-chicane", "multichamber");
+    let multi = run_slider_calibrated("paper-chicane");
     let multi_roll = multi.j_roll_rad.expect("held phases");
+    let sedan_calibrated = run_mode("paper-chicane", "multichamber")
+        .j_roll_rad
+        .expect("held phases");
     let normalized = multi.normalized_by(&hard_ix);
     assert!((normalized.j_roll.expect("ratio") - multi_roll / hard).abs() < 1e-12);
     eprintln!(
-        "chicane J_roll / hard: soft {:.3}, basic {:.3}, paper {:.3}, multichamber {:.3} (hard {:.3} deg); largest kick {:.0} N",
+        "chicane J_roll / hard: soft {:.3}, basic {:.3}, paper {:.3}, multichamber {:.3} (the sedan's calibration {:.3}) (hard {:.3} deg); largest kick {:.0} N",
         soft / hard,
         basic / hard,
         paper / hard,
         multi_roll / hard,
+        sedan_calibrated / hard,
         hard.to_degrees(),
         multi.max_kick_n
     );
@@ -98,10 +129,15 @@ fn chicane_multichamber_rolls_less_than_the_passive_hard_car() {
         "paper {paper} vs basic {basic}"
     );
     // airride's multichamber logic re-closes on the side being left: more than the paper's
-    // 12 % below full hard (measured −31 %).
+    // 12 % below full hard (measured −28 %); with the sedan's calibration, which waits for
+    // 10.5° of counter-steer, −11 %.
     assert!(
-        multi_roll < 0.88 * hard,
+        multi_roll < 0.85 * hard,
         "multichamber {multi_roll} vs hard {hard}"
+    );
+    assert!(
+        sedan_calibrated < 0.95 * hard,
+        "the sedan's calibration {sedan_calibrated} vs hard {hard}"
     );
 }
 

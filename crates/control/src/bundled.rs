@@ -214,6 +214,15 @@ const MULTICHAMBER_FIELDS: &[Field<MultichamberParams>] = &[
         "s",
         "|F_fast| stays below T2 this long before a closed corner waits to open"
     ),
+    number!(
+        inversion_open_secs,
+        "s",
+        "how long an inversion opening stays open before re-closing (0: t_min)"
+    ),
+    flag!(
+        lead_confirm,
+        "the steering lead also needs F_fast moving to the new side (inversion_min_rate)"
+    ),
 ];
 
 /// `soft` (every valve open) or `hard` (every valve closed), whatever the car does.
@@ -337,7 +346,7 @@ mod tests {
         let ParamValue::Number(deg) = angle.default else {
             panic!("{angle:?}")
         };
-        assert!((deg - 3.0).abs() < 1e-12, "{deg}");
+        assert!((deg - 10.5).abs() < 1e-12, "{deg}");
         // Every default set explicitly builds the preset: exactly, but for the angle's
         // degree round trip (one ulp).
         let mut params = Params::new();

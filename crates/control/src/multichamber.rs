@@ -108,7 +108,7 @@ pub struct MultichamberParams {
     /// Steering-wheel-rate lead signal (proposal). Default off. Needs `inversion_management`.
     pub steering_lead: bool,
     /// Minimum steering-wheel rate of the lead [rad/s]. Default 4 rad/s (≈ 230°/s, a brisk
-    /// lane change; ordinary driving stays below ~2 rad/s).
+    /// lane change; ordinary driving stays below ~2 rad/s); `multichamber` uses 1.2 rad/s.
     pub steering_lead_min_rate_radps: f64,
     /// The steering lead also needs the wheel already turned past the centre towards the new
     /// side by this angle \[rad\], ≥ 0 (0: the rate alone). Default 0 (the rate alone). With a
@@ -149,6 +149,19 @@ pub struct MultichamberParams {
     /// that only crosses zero between two phases does not end the manoeuvre. Default 0 (the
     /// paper's #3).
     pub release_dwell_secs: f64,
+    /// How long INV_OPEN holds the valve open before an inversion re-close \[s\] (proposal);
+    /// 0: t_min, as in the paper. The 8 mm valve equalises the chambers in ~28 ms, so 40 ms
+    /// re-closes while the stroke is still on the side being left, 60 ms later than t_min lets
+    /// it. Every other valve change keeps t_min. Default 0.
+    pub inversion_open_secs: f64,
+    /// The steering lead also needs the car's answer (proposal): the fast load estimate
+    /// already moving towards the new side faster than `inversion_min_rate_n_per_s`, so that a
+    /// wheel turned without the car following (a kick-back, a wheel let go on a low-grip road)
+    /// opens nothing; and the unfiltered estimate still beyond T2 on the side being left: once
+    /// the car's load has fallen below T2 (a reversal slow against the car's response) the
+    /// stroke is back near its closing stroke, closing again there re-references nothing, and
+    /// the corner opens kick-free as the basic logic would. Default off.
+    pub lead_confirm: bool,
 }
 
 impl Default for MultichamberParams {
@@ -190,6 +203,8 @@ impl MultichamberParams {
             lead_refractory_secs: 0.0,
             inversion_min_phase_secs: 0.0,
             release_dwell_secs: 0.0,
+            inversion_open_secs: 0.0,
+            lead_confirm: false,
         }
     }
 
@@ -204,12 +219,18 @@ impl MultichamberParams {
     }
 
     /// airride's multichamber logic, the `multichamber` strategy: [`Self::improved`] plus the
-    /// steering lead (2 rad/s, 3° past the centre) and the committed re-close. On the car the
-    /// load estimate lags the steering by ~0.3 s and the stroke follows the load, so an
-    /// inversion detected from the load comes when the stroke has already crossed: re-closing
-    /// there traps the wrong air (worse than hard). The lead opens while the stroke is still on
-    /// the side being left, and the committed re-close closes there, referenced to the new
-    /// side.
+    /// steering lead with the car's confirmation and the committed re-close. On the car the
+    /// load estimate lags the steering by ~0.3 s and the stroke crosses zero with the lateral
+    /// acceleration, so an inversion detected from the load comes when the stroke has already
+    /// crossed: re-closing there traps the wrong air (worse than hard). The lead opens while
+    /// the stroke is still on the side being left, and the committed re-close closes there,
+    /// 40 ms later, referenced to the new side.
+    ///
+    /// The lead needs the wheel 10.5° past the centre, so a turn exit that overshoots by up to
+    /// 10° is never taken for a reversal, at 1.2 rad/s or faster (a chicane reversal at
+    /// 1.5–2 rad/s qualifies), with the car's load already moving to the new side and still
+    /// beyond T2 on the old one (`lead_confirm`). An opening whose predicted kick exceeds
+    /// 650 N (at the sedan's 70 N/mm) waits for the stroke, or lets the inversion pass.
     ///
     /// An alternation faster than the car's response (inversions less than 0.45 s apart, a
     /// slalom above ~1.1 Hz) is held closed: re-referencing at every reversal would switch and
@@ -218,9 +239,13 @@ impl MultichamberParams {
     pub fn airride() -> Self {
         Self {
             steering_lead: true,
-            steering_lead_min_rate_radps: 2.0,
-            steering_lead_min_angle_rad: 3f64.to_radians(),
+            steering_lead_min_rate_radps: 1.2,
+            steering_lead_min_angle_rad: 10.5f64.to_radians(),
             lead_reclose: true,
+            lead_confirm: true,
+            inversion_open_secs: 0.04,
+            kick_rate_n_per_m: 70_000.0,
+            kick_cap_n: 650.0,
             inversion_min_phase_secs: 0.45,
             release_dwell_secs: 0.05,
             ..Self::improved()
@@ -257,6 +282,7 @@ impl MultichamberParams {
         non_negative("lead_refractory_secs", self.lead_refractory_secs)?;
         non_negative("inversion_min_phase_secs", self.inversion_min_phase_secs)?;
         non_negative("release_dwell_secs", self.release_dwell_secs)?;
+        non_negative("inversion_open_secs", self.inversion_open_secs)?;
         // Named and valued as in `[controller]`, in degrees.
         non_negative(
             "steering_lead_min_angle_deg",
@@ -279,6 +305,9 @@ impl MultichamberParams {
         self.steering_lead
             && sign.is_some_and(|sc| {
                 sc * s.lead_radps < -self.steering_lead_min_rate_radps
+                    && (!self.lead_confirm
+                        || (-sc * s.fast_rate_n_per_s > self.inversion_min_rate_n_per_s
+                            && sc * s.raw_n > self.t2_n))
                     && (self.steering_lead_min_angle_rad == 0.0
                         || sc * s.lead_angle_rad < -self.steering_lead_min_angle_rad)
             })
@@ -466,7 +495,12 @@ pub(crate) fn step(
             None
         }
         CornerMode::InvOpen => {
-            if !dwell_ok {
+            let open_secs = if p.inversion_open_secs > 0.0 {
+                p.inversion_open_secs
+            } else {
+                p.min_switch_interval_secs
+            };
+            if !c.dwell_ok(t, open_secs) {
                 return None;
             }
             let old_sign = c.closing.map_or(sign_of(f), |k| k.sign);
@@ -647,6 +681,85 @@ mod tests {
         ] {
             step(&p, &mut c, &signals(t, 50.0, 300.0, 0.01));
             assert_eq!(c.mode(), mode, "at {t} s");
+        }
+    }
+
+    #[test]
+    fn a_confirmed_lead_needs_the_load_moving_and_the_old_side_still_loaded() {
+        // Closed at 0 mm by a +400 N load; the wheel counter-steers at 5 rad/s, 12° past the
+        // centre, at 0.5 s.
+        let p = MultichamberParams {
+            steering_lead: true,
+            steering_lead_min_angle_rad: 10.5f64.to_radians(),
+            lead_confirm: true,
+            ..MultichamberParams::paper()
+        };
+        let counter = |t: f64, raw_n: f64, rate_n_per_s: f64| CornerSignals {
+            raw_n,
+            fast_rate_n_per_s: rate_n_per_s,
+            lead_radps: -5.0,
+            lead_angle_rad: -12f64.to_radians(),
+            ..signals(t, 400.0, 400.0, 0.005)
+        };
+        // The car does not follow (the load steady): nothing.
+        let mut c = closed_at(0.0, 400.0);
+        assert_eq!(step(&p, &mut c, &counter(0.5, 400.0, 0.0)), None);
+        // The load falls at 3 kN/s but has already dropped below T2: left to the kick-free path.
+        let mut c = closed_at(0.0, 400.0);
+        assert_eq!(step(&p, &mut c, &counter(0.5, 100.0, -3000.0)), None);
+        // Falling at 3 kN/s with 250 N still on the old side: an inversion.
+        let mut c = closed_at(0.0, 400.0);
+        assert_eq!(
+            step(&p, &mut c, &counter(0.5, 250.0, -3000.0)),
+            Some(ValveEvent::Opened(OpenReason::SteeringLead))
+        );
+        // Not under 10.5° past the centre, however fast the load falls.
+        let mut c = closed_at(0.0, 400.0);
+        let early = CornerSignals {
+            lead_angle_rad: -10f64.to_radians(),
+            ..counter(0.5, 250.0, -3000.0)
+        };
+        assert_eq!(step(&p, &mut c, &early), None);
+    }
+
+    #[test]
+    fn an_inversion_opening_re_closes_after_its_own_time() {
+        // A lead opening at 0.5 s with the committed re-close: after t_min (100 ms) in the
+        // paper, after `inversion_open_secs` when it is set; the next change waits t_min again.
+        for (open_secs, reclose_at) in [(0.0, 0.6), (0.04, 0.54)] {
+            let p = MultichamberParams {
+                steering_lead: true,
+                lead_reclose: true,
+                inversion_open_secs: open_secs,
+                ..MultichamberParams::paper()
+            };
+            let mut c = closed_at(0.0, 400.0);
+            let lead = |t: f64| CornerSignals {
+                lead_radps: -5.0,
+                ..signals(t, 400.0, 400.0, 0.008)
+            };
+            assert_eq!(
+                step(&p, &mut c, &lead(0.5)),
+                Some(ValveEvent::Opened(OpenReason::SteeringLead))
+            );
+            let mut t = 0.5;
+            let closed_at_secs = loop {
+                t += 0.001;
+                let ev = step(&p, &mut c, &signals(t, 400.0, 400.0, 0.008));
+                if ev == Some(ValveEvent::Closed(CloseReason::InversionReclose)) {
+                    break t;
+                }
+                assert!(t < 1.0, "never re-closed");
+            };
+            assert!(
+                (closed_at_secs - reclose_at).abs() < 1.5e-3,
+                "{open_secs}: {closed_at_secs}"
+            );
+            // Referenced to the side the lead predicts, on the stroke of the side being left.
+            assert_eq!(
+                c.closing().map(|k| (k.sign, k.stroke_m)),
+                Some((-1.0, 0.008))
+            );
         }
     }
 
