@@ -1,6 +1,7 @@
 //! The `airride` command line's engine: one run with its recorders (`runner`), the checks of
 //! output paths (`outputs`), interrupts (`interrupt`), batches (combinations, shards, threads,
-//! summary tables), merging shard outputs, and file checks. The binary (`main.rs`) parses
+//! summary tables), merging shard outputs, file checks, and the targets a strategy is held to on
+//! a suite (`targets`). The binary (`main.rs`) parses
 //! arguments, prints and sets exit codes.
 
 pub mod batch;
@@ -10,6 +11,7 @@ pub mod interrupt;
 pub mod outputs;
 pub mod runner;
 pub mod suite;
+pub mod targets;
 
 /// The allocator of every program built on this crate: the `airride` binary, its benches and
 /// its tests. jemalloc returns freed memory to shared size classes, so a run's resident set
