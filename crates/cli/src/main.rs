@@ -179,6 +179,11 @@ enum Command {
         /// Overrides applied to every run, as for `run --set` (`controller.t1_n=250`).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
+        /// A strategy parameter and its values, `KEY=V1,V2,...`; repeatable. Every combination
+        /// is run for every strategy but the references (hard and basic, run once each), and
+        /// OUT/front.csv and OUT/front-{kick,wk}.{png,svg} show the handling–comfort front.
+        #[arg(long = "sweep", value_name = "KEY=V1,V2,...")]
+        sweeps: Vec<String>,
         /// Threads (default: all cores).
         #[arg(long)]
         jobs: Option<usize>,
@@ -259,9 +264,11 @@ fn run_suite(
     path: &std::path::Path,
     valves: Vec<String>,
     overrides: &[String],
+    sweeps: &[String],
     jobs: Option<usize>,
     out: &std::path::Path,
 ) -> ExitCode {
+    use airride_cli::batch::Sweep;
     use airride_cli::suite::{self, Suite};
     let registry = Arc::new(Registry::bundled());
     let overrides = match parse_overrides(overrides) {
@@ -289,43 +296,57 @@ fn run_suite(
         eprintln!("error: {e}");
         return ExitCode::from(2);
     }
-    // Every scenario compiles with every strategy before the first run.
+    let sweeps: Vec<Sweep> = match sweeps.iter().map(|s| Sweep::parse(s)).collect() {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let plans = suite::plans(&strategies, &sweeps);
+    // Every scenario compiles with every column before the first run.
     for (scenario, _) in &suite.scenarios {
-        let checked =
-            RunModel::load_in(scenario, &overrides, Arc::clone(&registry)).and_then(|m| {
-                strategies
-                    .iter()
-                    .try_for_each(|s| m.with_valves(s).map(drop))
-            });
+        let checked = plans.iter().try_for_each(|plan| {
+            let all: Vec<(String, String)> =
+                overrides.iter().chain(&plan.overrides).cloned().collect();
+            RunModel::load_in(scenario, &all, Arc::clone(&registry))
+                .and_then(|m| m.with_valves(&plan.strategy).map(drop))
+        });
         if let Err(e) = checked {
             eprintln!("error: {e} (in suite {})", path.display());
             return ExitCode::from(2);
         }
     }
+    let labels: Vec<String> = plans.iter().map(|p| p.label.clone()).collect();
     let jobs = jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
         .max(1);
-    let total = (suite.scenarios.len() * strategies.len()) as u64;
+    let total = (suite.scenarios.len() * plans.len()) as u64;
     let bar = progress_bar(
         total,
         true,
         "{bar:40} {pos}/{len} runs ({elapsed}, {eta} left)",
     );
     let started = Instant::now();
-    let rows = suite::run(
-        &suite,
-        &strategies,
-        &overrides,
-        &registry,
-        jobs,
-        &|done, _| bar.set_position(done as u64),
-    );
+    let rows = suite::run_plans(&suite, &plans, &overrides, &registry, jobs, &|done, _| {
+        bar.set_position(done as u64)
+    });
     bar.finish_and_clear();
     if let Some(signal) = airride_cli::interrupt::requested() {
         eprintln!("interrupted: no summary written");
         return ExitCode::from(128 + signal as u8);
     }
-    match suite::write(out, &suite, &strategies, &rows) {
+    let written = suite::write(out, &suite, &labels, &rows).and_then(|mut files| {
+        if !sweeps.is_empty() {
+            files.extend(suite::write_front(
+                out,
+                &suite,
+                &suite::front(&suite, &plans, &rows),
+            )?);
+        }
+        Ok(files)
+    });
+    match written {
         Ok(files) => {
             print!("{}", suite::to_markdown(&suite, &rows));
             for f in files {
@@ -502,9 +523,10 @@ fn main() -> ExitCode {
             suite,
             valves,
             overrides,
+            sweeps,
             jobs,
             out,
-        } => run_suite(&suite, valves, &overrides, jobs, &out),
+        } => run_suite(&suite, valves, &overrides, &sweeps, jobs, &out),
         Command::Bench { scenarios, json } => {
             let scratch =
                 std::env::temp_dir().join(format!("airride-bench-{}", std::process::id()));

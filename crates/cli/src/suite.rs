@@ -167,6 +167,52 @@ pub struct SuiteRow {
     pub metrics: SuiteMetrics,
 }
 
+/// One column of a suite run: `strategy` run under `label` with `overrides` of its own (after
+/// the run's common ones). Without sweeps the label is the strategy's name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The name the rows carry (`multichamber`, `multichamber[controller.kick_cap_n=650]`).
+    pub label: String,
+    /// The strategy's registered name.
+    pub strategy: String,
+    /// The swept settings of this column.
+    pub overrides: Vec<(String, String)>,
+}
+
+/// The strategies that every other one is normalized by; a sweep never applies to them.
+pub const REFERENCES: [&str; 2] = ["hard", "basic"];
+
+/// The columns of a suite run. Without sweeps, one per strategy. With sweeps, the references
+/// (`hard`, `basic`) once each, first and unswept, then every other strategy with its defaults
+/// and with every combination of the sweeps' values.
+pub fn plans(strategies: &[String], sweeps: &[crate::batch::Sweep]) -> Vec<Plan> {
+    let plain = |s: &str| Plan {
+        label: s.to_owned(),
+        strategy: s.to_owned(),
+        overrides: Vec::new(),
+    };
+    if sweeps.is_empty() {
+        return strategies.iter().map(|s| plain(s)).collect();
+    }
+    let mut out: Vec<Plan> = REFERENCES.iter().map(|s| plain(s)).collect();
+    let settings = crate::batch::combinations(&[PathBuf::new()], &[], sweeps);
+    for s in strategies
+        .iter()
+        .filter(|s| !REFERENCES.contains(&s.as_str()))
+    {
+        out.push(plain(s));
+        for c in &settings {
+            let text: Vec<String> = c.settings.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            out.push(Plan {
+                label: format!("{s}[{}]", text.join(",")),
+                strategy: s.clone(),
+                overrides: c.settings.clone(),
+            });
+        }
+    }
+    out
+}
+
 /// Runs every scenario of `suite` with every strategy of `strategies` (registered in
 /// `registry`) on `jobs` threads, each with the `key=value` `overrides` (as `run --set`); rows
 /// in scenario-then-strategy order, whatever `jobs`. `progress(done, total)` is called after
@@ -179,31 +225,171 @@ pub fn run(
     jobs: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Vec<SuiteRow> {
-    let combos: Vec<(&Path, &str)> = suite
+    run_plans(
+        suite,
+        &plans(strategies, &[]),
+        overrides,
+        registry,
+        jobs,
+        progress,
+    )
+}
+
+/// [`run`] for columns of [`plans`]: each run gets `overrides`, then its column's own.
+pub fn run_plans(
+    suite: &Suite,
+    plans: &[Plan],
+    overrides: &[(String, String)],
+    registry: &Arc<Registry>,
+    jobs: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<SuiteRow> {
+    let combos: Vec<(&Path, &Plan)> = suite
         .scenarios
         .iter()
-        .flat_map(|(p, _)| strategies.iter().map(move |s| (p.as_path(), s.as_str())))
+        .flat_map(|(p, _)| plans.iter().map(move |plan| (p.as_path(), plan)))
         .collect();
     let total = combos.len();
     let slots = crate::batch::run_indexed(
         &combos,
         jobs,
-        |&(scenario, strategy)| run_one(scenario, strategy, overrides, registry),
+        |&(scenario, plan)| {
+            let all: Vec<(String, String)> =
+                overrides.iter().chain(&plan.overrides).cloned().collect();
+            let mut row = run_one(scenario, &plan.strategy, &all, registry);
+            row.strategy.clone_from(&plan.label);
+            row
+        },
         &|done| progress(done, total),
     );
     slots
         .into_iter()
         .zip(&combos)
-        .map(|(row, &(scenario, strategy))| {
+        .map(|(row, &(scenario, plan))| {
             row.unwrap_or_else(|| SuiteRow {
                 scenario: scenario.display().to_string(),
                 name: String::new(),
-                strategy: strategy.to_owned(),
+                strategy: plan.label.clone(),
                 status: "interrupted".to_owned(),
                 metrics: SuiteMetrics::default(),
             })
         })
         .collect()
+}
+
+/// One column of a sweep on the handling–comfort front.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrontRow {
+    /// The column's label.
+    pub label: String,
+    /// Its swept settings, `key=value` joined by `;` (empty for the defaults).
+    pub settings: String,
+    /// J_roll / hard's, geometric mean over the scenarios tagged for a gain
+    /// ([`crate::targets::TAG_PAPER_GAIN`], [`crate::targets::TAG_REVERSAL_GAIN`]), or over
+    /// every scenario with held phases if none is tagged.
+    pub j_roll_by_hard: Option<f64>,
+    /// The largest kick over the suite [N].
+    pub max_kick_n: f64,
+    /// The largest Wk rms / basic's over the suite.
+    pub max_wk_by_basic: Option<f64>,
+    /// Comfort and safety targets missed (every target but the gains; `targets`).
+    pub comfort_missed: usize,
+    /// Gain targets missed (`gain_paper`, `gain_reversal`).
+    pub gains_missed: usize,
+}
+
+/// The front of every column of `plans` but the references.
+pub fn front(suite: &Suite, plans: &[Plan], rows: &[SuiteRow]) -> Vec<FrontRow> {
+    plans
+        .iter()
+        .filter(|p| !REFERENCES.contains(&p.label.as_str()))
+        .map(|plan| {
+            let mine: Vec<&SuiteRow> = rows
+                .iter()
+                .filter(|r| r.strategy == plan.label && r.status == "ok")
+                .collect();
+            let gain_tags = [
+                crate::targets::TAG_PAPER_GAIN,
+                crate::targets::TAG_REVERSAL_GAIN,
+            ];
+            let tagged = |r: &SuiteRow| {
+                suite
+                    .tags_of(&r.scenario)
+                    .iter()
+                    .any(|t| gain_tags.contains(&t.as_str()))
+            };
+            let any_tagged = mine.iter().any(|r| tagged(r));
+            let (mut log_sum, mut n) = (0.0, 0usize);
+            let mut wk: Option<f64> = None;
+            for r in &mine {
+                if let Some(x) = ratio(
+                    r.metrics.j_roll_deg,
+                    reference(rows, r, "hard").and_then(|h| h.metrics.j_roll_deg),
+                ) && (!any_tagged || tagged(r))
+                {
+                    log_sum += x.ln();
+                    n += 1;
+                }
+                if let Some(x) = ratio(
+                    r.metrics.wk_rms_mps2,
+                    reference(rows, r, "basic").and_then(|h| h.metrics.wk_rms_mps2),
+                ) {
+                    wk = Some(wk.map_or(x, |w: f64| w.max(x)));
+                }
+            }
+            let checks = crate::targets::check(rows, &plan.label, &|s| suite.tags_of(s));
+            let missed = |gain: bool| {
+                checks
+                    .iter()
+                    .filter(|c| c.target.starts_with("gain_") == gain && !c.met())
+                    .count()
+            };
+            FrontRow {
+                label: plan.label.clone(),
+                settings: plan
+                    .overrides
+                    .iter()
+                    .map(|(k, v)| format!("{k}={v}"))
+                    .collect::<Vec<_>>()
+                    .join(";"),
+                j_roll_by_hard: (n > 0).then(|| (log_sum / n as f64).exp()),
+                max_kick_n: mine
+                    .iter()
+                    .map(|r| r.metrics.max_kick_n)
+                    .fold(0.0, f64::max),
+                max_wk_by_basic: wk,
+                comfort_missed: missed(false),
+                gains_missed: missed(true),
+            }
+        })
+        .collect()
+}
+
+/// The front as CSV, one row per column.
+pub fn front_csv(front: &[FrontRow]) -> String {
+    let header = [
+        "label",
+        "settings",
+        "j_roll_by_hard",
+        "max_kick_n",
+        "max_wk_by_basic",
+        "comfort_missed",
+        "gains_missed",
+    ];
+    crate::batch::csv_text(
+        &header,
+        front.iter().map(|f| {
+            vec![
+                f.label.clone(),
+                f.settings.clone(),
+                num(f.j_roll_by_hard),
+                format!("{}", f.max_kick_n),
+                num(f.max_wk_by_basic),
+                f.comfort_missed.to_string(),
+                f.gains_missed.to_string(),
+            ]
+        }),
+    )
 }
 
 /// One scenario with one strategy and the `overrides`.
@@ -473,7 +659,34 @@ pub fn to_markdown(suite: &Suite, rows: &[SuiteRow]) -> String {
             m.switches_per_s,
         ));
     }
+    let has = |name: &str| rows.iter().any(|r| r.strategy == name && r.status == "ok");
+    if has("hard") && has("basic") {
+        let mut judged: Vec<&str> = Vec::new();
+        for r in rows {
+            if !["hard", "basic"].contains(&r.strategy.as_str()) && !judged.contains(&&*r.strategy)
+            {
+                judged.push(&r.strategy);
+            }
+        }
+        for strategy in judged {
+            let checks = crate::targets::check(rows, strategy, &|scenario| suite.tags_of(scenario));
+            s.push('\n');
+            s.push_str(&crate::targets::to_markdown(strategy, &checks));
+        }
+    }
     s
+}
+
+impl Suite {
+    /// The tags of the scenario whose file is `scenario` (as the rows name it), none if it is
+    /// not in the suite.
+    pub fn tags_of(&self, scenario: &str) -> Vec<String> {
+        self.scenarios
+            .iter()
+            .find(|(p, _)| p.display().to_string() == scenario)
+            .map(|(_, tags)| tags.clone())
+            .unwrap_or_default()
+    }
 }
 
 impl SuiteRow {
@@ -586,5 +799,32 @@ pub fn write(
         written.push(png);
         written.push(svg);
     }
+    Ok(written)
+}
+
+/// Writes the front of a sweep into `out`: `front.csv` and the figures `front-kick.{png,svg}`
+/// and `front-wk.{png,svg}` (each setting's J_roll / hard against its largest kick and its
+/// largest Wk rms / basic; the defaults marked). Returns the files written.
+pub fn write_front(out: &Path, suite: &Suite, front: &[FrontRow]) -> Result<Vec<PathBuf>, String> {
+    let mut written =
+        crate::batch::write_files(out, &[("front.csv", front_csv(front))], Vec::new())?;
+    let points: Vec<airride_report::front::FrontPoint> = front
+        .iter()
+        .map(|f| airride_report::front::FrontPoint {
+            label: f.label.clone(),
+            j_roll_by_hard: f.j_roll_by_hard.unwrap_or(f64::NAN),
+            max_kick_n: f.max_kick_n,
+            max_wk_by_basic: f.max_wk_by_basic.unwrap_or(f64::NAN),
+            comfort_missed: f.comfort_missed,
+            is_default: f.settings.is_empty(),
+        })
+        .collect();
+    let title = format!(
+        "suite {}: J_roll against comfort, one point per setting",
+        suite.name
+    );
+    written.extend(
+        airride_report::front::write_front(&title, &points, out).map_err(|e| e.to_string())?,
+    );
     Ok(written)
 }

@@ -28,6 +28,7 @@
 //! ```
 
 mod compare;
+pub mod front;
 pub mod heatmap;
 mod paper;
 mod plot;

@@ -213,7 +213,14 @@ impl Figure for Stack {
             .iter()
             .flat_map(|p| p.lines.iter().flat_map(|l| l.points.iter()))
             .map(|p| p.0);
-        let (x0, x1) = padded(xs, 0.0);
+        let marker_xs = self
+            .panels
+            .iter()
+            .flat_map(|p| p.markers.iter().flat_map(|m| m.points.iter()))
+            .map(|p| p.0);
+        // Lines span their x range; markers alone (a scatter) get room around them.
+        let has_markers = self.panels.iter().any(|p| !p.markers.is_empty());
+        let (x0, x1) = padded(xs.chain(marker_xs), if has_markers { 0.06 } else { 0.0 });
         let n = self.panels.len();
         let heights: Vec<i32> = {
             // The bottom panel also holds the x labels: give it that much more height.
