@@ -26,8 +26,9 @@ pub(crate) fn factories() -> Vec<Arc<dyn StrategyFactory>> {
         }),
         Arc::new(Multichamber {
             name: "multichamber",
-            summary: "the paper's logic with airride's refinements: early inversion, \
-                      steering lead, committed and stroke-timed re-close",
+            summary: "the paper's logic with airride's refinements, calibrated for the \
+                      bundled sedan: early inversion, a steering lead confirmed by the load, \
+                      committed and stroke-timed re-close, a kick cap, slaloms held closed",
             preset: MultichamberParams::airride(),
         }),
     ]
