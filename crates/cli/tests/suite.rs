@@ -129,3 +129,53 @@ fn check_takes_a_suite_and_names_its_problems() {
         "{problems:?}"
     );
 }
+
+#[test]
+fn a_sweep_runs_the_references_once_and_every_setting_beside_the_defaults() {
+    use airride_cli::batch::Sweep;
+    let dir = temp_dir("sweep");
+    let chicane = root().join("scenarios/paper-chicane.toml");
+    let file = write_suite(
+        &dir,
+        &format!(
+            "name = \"sweep\"\n[[scenario]]\npath = \"{}\"\ntags = [\"paper-gain\"]\n",
+            chicane.display()
+        ),
+    );
+    let suite = Suite::load(&file).expect("loads");
+    let sweeps = [Sweep::parse("controller.kick_cap_n=200,inf").unwrap()];
+    let strategies = ["multichamber".to_owned()];
+    let plans = suite::plans(&strategies, &sweeps);
+    let labels: Vec<&str> = plans.iter().map(|p| p.label.as_str()).collect();
+    assert_eq!(
+        labels,
+        [
+            "hard",
+            "basic",
+            "multichamber",
+            "multichamber[controller.kick_cap_n=200]",
+            "multichamber[controller.kick_cap_n=inf]"
+        ]
+    );
+    let registry = Arc::new(Registry::bundled());
+    let rows = suite::run_plans(&suite, &plans, &[], &registry, 2, &|_, _| {});
+    assert!(rows.iter().all(|r| r.status == "ok"), "{rows:?}");
+    let front = suite::front(&suite, &plans, &rows);
+    let written = suite::write_front(&dir, &suite, &front).expect("writes");
+    let csv = std::fs::read_to_string(dir.join("front.csv")).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(written.len(), 5, "{written:?}");
+    assert_eq!(front.len(), 3);
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    // The defaults (650 N) and no cap kick alike here; a 200 N cap holds openings back: less
+    // kick, less gain.
+    let (default, capped, free) = (&front[0], &front[1], &front[2]);
+    assert!(default.settings.is_empty());
+    assert!(capped.max_kick_n <= 200.0 + 1e-9, "{capped:?}");
+    assert!(capped.max_kick_n < free.max_kick_n, "{capped:?} {free:?}");
+    let gain = |f: &suite::FrontRow| f.j_roll_by_hard.expect("held phases");
+    assert!(gain(capped) > gain(default), "{capped:?} {default:?}");
+    // The paper's chicane on the sedan: 0.89 × hard, short of the 0.85 of its tag.
+    assert!((gain(default) - 0.891).abs() < 0.01, "{default:?}");
+    assert_eq!(default.gains_missed, 1);
+}
