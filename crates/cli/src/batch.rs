@@ -132,11 +132,7 @@ pub struct Combination {
 impl Combination {
     /// The sweep settings as the summary writes them: `key=value` joined by `;`.
     pub fn settings_text(&self) -> String {
-        self.settings
-            .iter()
-            .map(|(k, v)| format!("{k}={v}"))
-            .collect::<Vec<_>>()
-            .join(";")
+        settings_text(&self.settings)
     }
 
     /// A file-name-safe id: index, scenario stem, valves, settings.
@@ -164,6 +160,15 @@ impl Combination {
             })
             .collect()
     }
+}
+
+/// Swept settings as the summaries write them: `key=value` joined by `;`.
+pub fn settings_text(settings: &[(String, String)]) -> String {
+    settings
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect::<Vec<_>>()
+        .join(";")
 }
 
 /// The whole combination list, in its fixed order.

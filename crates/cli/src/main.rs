@@ -307,8 +307,7 @@ fn run_suite(
     // Every scenario compiles with every column before the first run.
     for (scenario, _) in &suite.scenarios {
         let checked = plans.iter().try_for_each(|plan| {
-            let all: Vec<(String, String)> =
-                overrides.iter().chain(&plan.overrides).cloned().collect();
+            let all = plan.overrides_after(&overrides);
             RunModel::load_in(scenario, &all, Arc::clone(&registry))
                 .and_then(|m| m.with_valves(&plan.strategy).map(drop))
         });

@@ -179,6 +179,13 @@ pub struct Plan {
     pub overrides: Vec<(String, String)>,
 }
 
+impl Plan {
+    /// The overrides of one run of this column: the run's `common` ones, then its own.
+    pub fn overrides_after(&self, common: &[(String, String)]) -> Vec<(String, String)> {
+        common.iter().chain(&self.overrides).cloned().collect()
+    }
+}
+
 /// The strategies that every other one is normalized by; a sweep never applies to them.
 pub const REFERENCES: [&str; 2] = ["hard", "basic"];
 
@@ -254,8 +261,7 @@ pub fn run_plans(
         &combos,
         jobs,
         |&(scenario, plan)| {
-            let all: Vec<(String, String)> =
-                overrides.iter().chain(&plan.overrides).cloned().collect();
+            let all = plan.overrides_after(overrides);
             let mut row = run_one(scenario, &plan.strategy, &all, registry);
             row.strategy.clone_from(&plan.label);
             row
@@ -346,12 +352,7 @@ pub fn front(suite: &Suite, plans: &[Plan], rows: &[SuiteRow]) -> Vec<FrontRow> 
             };
             FrontRow {
                 label: plan.label.clone(),
-                settings: plan
-                    .overrides
-                    .iter()
-                    .map(|(k, v)| format!("{k}={v}"))
-                    .collect::<Vec<_>>()
-                    .join(";"),
+                settings: crate::batch::settings_text(&plan.overrides),
                 j_roll_by_hard: (n > 0).then(|| (log_sum / n as f64).exp()),
                 max_kick_n: mine
                     .iter()
@@ -660,11 +661,10 @@ pub fn to_markdown(suite: &Suite, rows: &[SuiteRow]) -> String {
         ));
     }
     let has = |name: &str| rows.iter().any(|r| r.strategy == name && r.status == "ok");
-    if has("hard") && has("basic") {
+    if REFERENCES.iter().all(|r| has(r)) {
         let mut judged: Vec<&str> = Vec::new();
         for r in rows {
-            if !["hard", "basic"].contains(&r.strategy.as_str()) && !judged.contains(&&*r.strategy)
-            {
+            if !REFERENCES.contains(&r.strategy.as_str()) && !judged.contains(&&*r.strategy) {
                 judged.push(&r.strategy);
             }
         }

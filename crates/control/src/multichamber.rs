@@ -151,8 +151,8 @@ pub struct MultichamberParams {
     pub release_dwell_secs: f64,
     /// How long INV_OPEN holds the valve open before an inversion re-close \[s\] (proposal);
     /// 0: t_min, as in the paper. The 8 mm valve equalises the chambers in ~28 ms, so 40 ms
-    /// re-closes while the stroke is still on the side being left, 60 ms later than t_min lets
-    /// it. Every other valve change keeps t_min. Default 0.
+    /// re-closes while the stroke is still on the side being left, 60 ms sooner than t_min
+    /// would. Every other valve change keeps t_min. Default 0.
     pub inversion_open_secs: f64,
     /// The steering lead also needs the car's answer (proposal): the fast load estimate
     /// already moving towards the new side faster than `inversion_min_rate_n_per_s`, so that a
