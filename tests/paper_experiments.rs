@@ -14,17 +14,20 @@ use support::*;
 /// slider with its strut on the joint (roll and pitch centres on the ground), no anti-roll bars.
 const SLIDERS: &str = "../vehicles/sedan-sliders.toml";
 
-/// `multichamber` calibrated for the slider car (README, "Results on the full car"): the
-/// steering lead at 2 rad/s and 3° past the centre, the re-close after t_min, no kick cap and
-/// no confirmation by the load. The bundled defaults are the sedan's: on the slider car, whose
-/// springs carry all of the load transfer, they wait for 10.5° and keep 11 % of the gain.
-const SLIDER_CALIBRATION: [(&str, &str); 6] = [
+/// `multichamber` calibrated for the slider car (README, "Results on the full car"): the steering
+/// lead at 2 rad/s and 3° past the centre, the re-close after t_min, no kick cap, no confirmation
+/// by the load, each corner released on its own, the kick-free tolerance of the paper's spring
+/// (2 mm at 45 N/mm). The bundled defaults are the sedan's: on the slider car, whose springs carry
+/// all of the load transfer, they wait for 10.5° and keep 11 % of the gain.
+const SLIDER_CALIBRATION: [(&str, &str); 8] = [
     ("controller.steering_lead_min_rate_radps", "2"),
     ("controller.steering_lead_min_angle_deg", "3"),
     ("controller.inversion_open_secs", "0"),
     ("controller.kick_cap_n", "inf"),
     ("controller.kick_rate_n_per_m", "45000"),
     ("controller.lead_confirm", "false"),
+    ("controller.release_together", "false"),
+    ("controller.kick_tolerance_m", "0.002"),
 ];
 
 /// The bundled scenario on the slider car.
@@ -203,27 +206,39 @@ fn braking_hardening_pitches_less_and_kick_avoidance_bounds_the_kick() {
 
     // A fast release (50 ms) leaves the stroke behind the load: the basic logic opens away from
     // the closing stroke, and kick avoidance waits for it.
-    let fast = |mode| {
+    let fast = |mode, release_together: &'static str| {
         let release = (
             "driver.speed.brake.times_secs",
             "[0.0, 1.0, 1.3, 4.3, 4.35]",
         );
-        let model = load(&bundled("paper-braking"), &[release, ("vehicle", SLIDERS)])
-            .with_valves(mode)
-            .expect("mode");
+        let model = load(
+            &bundled("paper-braking"),
+            &[
+                release,
+                ("vehicle", SLIDERS),
+                ("controller.release_together", release_together),
+            ],
+        )
+        .with_valves(mode)
+        .expect("mode");
         let dt = model.step_secs;
         indexes::compute(&run(model).expect("runs"), dt)
     };
-    let (basic_fast, multi_fast) = (fast("basic"), fast("multichamber"));
+    let basic_fast = fast("basic", "false");
+    let (alone, together) = (fast("multichamber", "false"), fast("multichamber", "true"));
     eprintln!(
         "fast release: largest kick basic {:.0} N, multichamber {:.0} N",
-        basic_fast.max_kick_n, multi_fast.max_kick_n
+        basic_fast.max_kick_n, together.max_kick_n
     );
     assert!(basic_fast.max_kick_n > 150.0);
     assert!(
-        multi_fast.max_kick_n < 0.7 * basic_fast.max_kick_n,
+        together.max_kick_n < 0.7 * basic_fast.max_kick_n,
         "kick avoidance"
     );
+    // Every corner finds its kick-free stroke, so none is released with another
+    // (`release_together` follows backup openings only): the same run either way.
+    assert_eq!(alone.max_kick_n, together.max_kick_n);
+    assert_eq!(alone.j_z_mps2, together.j_z_mps2);
 }
 
 #[test]

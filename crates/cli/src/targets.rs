@@ -7,7 +7,8 @@
 //! |---|---|
 //! | `peak_roll` | peak \|roll\| ≤ 1.02 × basic's |
 //! | `j_roll` | J_roll ≤ basic's, where held phases exist (0.1 % for the step timing of the valves) |
-//! | `kick` | largest kick ≤ basic's + 10 N; where the strategy opened at a maneuver inversion, ≤ max(basic's, 800 N) |
+//! | `kick` | largest kick ≤ basic's + 10 N; where the strategy opened at a maneuver inversion, ≤ max(basic's, 800 N), except on turn exits |
+//! | `early_openings` | on scenarios tagged [`TAG_TURN_EXIT`]: no inversion opening (the turn exit opens nothing early) |
 //! | `switches` | valve switches per second of the busiest corner ≤ max(2, basic's) |
 //! | `residual_lean` | ≤ max(0.2°, basic's): on a rough road the road itself rolls the car after the maneuver, and basic leans as much |
 //! | `wk_rms` | Wk rms of a_z ≤ 1.1 × basic's |
@@ -25,6 +26,10 @@ pub const TAG_PAPER_GAIN: &str = "paper-gain";
 /// Suite tag of the chicanes on which a re-referencing gain is expected (reversals at
 /// 1.5–2 rad/s, or at 120 km/h).
 pub const TAG_REVERSAL_GAIN: &str = "reversal-gain";
+
+/// Suite tag of the turn exits (with or without an overshoot past the centre, up to 10°): no
+/// inversion opening, and kicks no larger than basic's.
+pub const TAG_TURN_EXIT: &str = "turn-exit";
 
 /// The largest kick beyond basic's allowed at a maneuver inversion [N].
 pub const INVERSION_KICK_N: f64 = 800.0;
@@ -91,12 +96,21 @@ pub fn check(
             Some(1.02 * b.peak_roll_deg),
         );
         push("j_roll", m.j_roll_deg, b.j_roll_deg.map(|j| 1.001 * j));
-        let kick_limit = if m.inversion_openings > 0 {
+        let has = |tag: &str| tags.iter().any(|t| t == tag);
+        let turn_exit = has(TAG_TURN_EXIT);
+        let kick_limit = if m.inversion_openings > 0 && !turn_exit {
             b.max_kick_n.max(INVERSION_KICK_N)
         } else {
             b.max_kick_n + KICK_SLACK_N
         };
         push("kick", Some(m.max_kick_n), Some(kick_limit));
+        if turn_exit {
+            push(
+                "early_openings",
+                Some(m.inversion_openings as f64),
+                Some(0.0),
+            );
+        }
         push(
             "switches",
             Some(m.switches_per_s),
@@ -118,7 +132,6 @@ pub fn check(
             m.j_z_rear_mps2,
             b.j_z_rear_mps2.map(|j| 1.2 * j),
         );
-        let has = |tag: &str| tags.iter().any(|t| t == tag);
         if has(TAG_PAPER_GAIN) {
             push("gain_paper", m.j_roll_deg, h.j_roll_deg.map(|j| 0.85 * j));
         }
@@ -210,6 +223,13 @@ mod tests {
         assert!((get("gain_paper").limit - 0.765).abs() < 1e-12);
         assert!(!get("gain_paper").met());
         assert!(checks.iter().all(|c| c.target != "gain_reversal"));
+        assert!(checks.iter().all(|c| c.target != "early_openings"));
+        // On a turn exit an inversion opening is a miss, and buys no kick allowance.
+        let checks = check(&rows, "x", &|_| vec![TAG_TURN_EXIT.to_owned()]);
+        let get = |t: &str| checks.iter().find(|c| c.target == t).unwrap();
+        assert_eq!(get("early_openings").measured, 2.0);
+        assert!(!get("early_openings").met());
+        assert_eq!(get("kick").limit, 310.0);
         // Without an inversion opening the kick is held to basic's.
         let rows = [
             row("hard", hard),

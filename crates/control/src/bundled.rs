@@ -224,6 +224,10 @@ const MULTICHAMBER_FIELDS: &[Field<MultichamberParams>] = &[
         lead_confirm,
         "the steering lead also needs F_fast moving to the new side (inversion_min_rate)"
     ),
+    flag!(
+        release_together,
+        "a backup opening opens every corner waiting in WAIT_OPEN with it"
+    ),
 ];
 
 /// `soft` (every valve open) or `hard` (every valve closed), whatever the car does.

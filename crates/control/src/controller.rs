@@ -3,7 +3,7 @@
 
 use crate::Corner;
 use crate::basic::{self, BasicParams};
-use crate::corner::{CornerMode, CornerReport, CornerSignals, CornerState};
+use crate::corner::{CornerMode, CornerReport, CornerSignals, CornerState, ValveEvent};
 use crate::error::ControlError;
 use crate::estimate::{
     DEFAULT_FAST_CUTOFF_HZ, DEFAULT_SLOW_CUTOFF_HZ, EstimateState, LoadTransferEstimate,
@@ -215,32 +215,38 @@ impl ValveController {
         let estimate: LoadTransferEstimate =
             self.estimator
                 .update(&mut state.estimate, inputs.ax_mps2, inputs.ay_mps2, dt_secs);
-        Ok(std::array::from_fn(|i| {
-            let signals = CornerSignals {
-                time_secs: inputs.time_secs,
-                raw_n: estimate.raw_n[i],
-                fast_n: estimate.fast_n[i],
-                slow_n: estimate.slow_n[i],
-                fast_rate_n_per_s: estimate.fast_rate_n_per_s[i],
-                stroke_m: inputs.stroke_m[i],
-                lead_radps: Corner::ALL[i].lateral_sign() * inputs.steering_wheel_rate_radps,
-                lead_angle_rad: Corner::ALL[i].lateral_sign() * inputs.steering_wheel_rad,
-            };
+        let signals: [CornerSignals; 4] = std::array::from_fn(|i| CornerSignals {
+            time_secs: inputs.time_secs,
+            raw_n: estimate.raw_n[i],
+            fast_n: estimate.fast_n[i],
+            slow_n: estimate.slow_n[i],
+            fast_rate_n_per_s: estimate.fast_rate_n_per_s[i],
+            stroke_m: inputs.stroke_m[i],
+            lead_radps: Corner::ALL[i].lateral_sign() * inputs.steering_wheel_rate_radps,
+            lead_angle_rad: Corner::ALL[i].lateral_sign() * inputs.steering_wheel_rad,
+        });
+        let mut events: [Option<ValveEvent>; 4] = std::array::from_fn(|i| {
             let corner = &mut state.corners[i];
-            let event = match &self.kind {
+            match &self.kind {
                 ControllerKind::PassiveSoft | ControllerKind::PassiveHard => None,
-                ControllerKind::Basic(p) => basic::step(p, corner, &signals),
-                ControllerKind::Multichamber(p) => multichamber::step(p, corner, &signals),
-            };
+                ControllerKind::Basic(p) => basic::step(p, corner, &signals[i]),
+                ControllerKind::Multichamber(p) => multichamber::step(p, corner, &signals[i]),
+            }
+        });
+        if let ControllerKind::Multichamber(p) = &self.kind {
+            multichamber::release_together(p, &mut state.corners, &signals, &mut events);
+        }
+        Ok(std::array::from_fn(|i| {
+            let corner = &state.corners[i];
             CornerReport {
-                load_transfer_fast_n: signals.fast_n,
-                load_transfer_slow_n: signals.slow_n,
-                load_transfer_rate_n_per_s: signals.fast_rate_n_per_s,
+                load_transfer_fast_n: signals[i].fast_n,
+                load_transfer_slow_n: signals[i].slow_n,
+                load_transfer_rate_n_per_s: signals[i].fast_rate_n_per_s,
                 state: corner.mode,
                 valve_open: corner.valve_open(),
                 closing_stroke_m: corner.closing.map(|k| k.stroke_m),
                 last_switch_secs: corner.last_switch_secs,
-                event,
+                event: events[i],
             }
         }))
     }

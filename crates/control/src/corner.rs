@@ -73,6 +73,9 @@ pub enum OpenReason {
     EarlyInversion,
     /// The steering-wheel rate lead signal (proposal; see `MultichamberParams`).
     SteeringLead,
+    /// Another corner opened by the backup timer and this one was waiting in WAIT_OPEN too
+    /// (proposal; see `MultichamberParams::release_together`).
+    ReleasedTogether,
     /// A strategy's own rule (strategies outside this crate; see [`CornerReport::commanded`]).
     Strategy,
 }
@@ -87,6 +90,7 @@ impl OpenReason {
             OpenReason::Inversion => "inversion",
             OpenReason::EarlyInversion => "early_inversion",
             OpenReason::SteeringLead => "steering_lead",
+            OpenReason::ReleasedTogether => "released_together",
             OpenReason::Strategy => "strategy",
         }
     }
@@ -138,6 +142,7 @@ impl ValveEvent {
                 OpenReason::Inversion => "open:inversion",
                 OpenReason::EarlyInversion => "open:early_inversion",
                 OpenReason::SteeringLead => "open:steering_lead",
+                OpenReason::ReleasedTogether => "open:released_together",
                 OpenReason::Strategy => "open:strategy",
             },
             ValveEvent::Closed(r) => match r {

@@ -85,7 +85,8 @@ pub struct MultichamberParams {
     /// equalises in ~28 ms).
     pub min_switch_interval_secs: f64,
     /// tol, the kick-free stroke tolerance \[m\], ≥ 0. Default 2 mm (proposal): residual kick
-    /// ≤ ~90 N, about 4× a plausible stroke-sensor noise.
+    /// ≤ ~90 N at the paper's spring (45 N/mm), about 4× a plausible stroke-sensor noise;
+    /// `multichamber` uses 1.3 mm, the same kick at the sedan's 70 N/mm.
     pub kick_tolerance_m: f64,
     /// T_backup, the longest wait in WAIT_OPEN for a kick-free stroke \[s\]. Default 0.5 s
     /// (proposal: about one period of the ~2 Hz closed-valve corner mode). Range 0.3–1 s.
@@ -162,6 +163,17 @@ pub struct MultichamberParams {
     /// stroke is back near its closing stroke, closing again there re-references nothing, and
     /// the corner opens kick-free as the basic logic would. Default off.
     pub lead_confirm: bool,
+    /// Released together (proposal): when a corner opens by the backup timer (it waited
+    /// `backup_secs` in WAIT_OPEN without finding its kick-free stroke), every other corner
+    /// waiting in WAIT_OPEN opens at the same step, where its dwell is over and its predicted
+    /// kick is within `kick_cap_n` ([`OpenReason::ReleasedTogether`]). After a re-referenced
+    /// reversal no corner's stroke comes back to its closing stroke, each opens with a kick,
+    /// and the kicks of corners held on opposite sides have opposite signs: opened together
+    /// they cancel in heave and largely in pitch, and are left as a roll moment on a body that
+    /// is levelling anyway; opened a tenth of a second apart, each moves the body up or down on
+    /// its own. A kick-free opening releases nothing: the corners still waiting may find their
+    /// own kick-free stroke. Default off.
+    pub release_together: bool,
 }
 
 impl Default for MultichamberParams {
@@ -205,6 +217,7 @@ impl MultichamberParams {
             release_dwell_secs: 0.0,
             inversion_open_secs: 0.0,
             lead_confirm: false,
+            release_together: false,
         }
     }
 
@@ -232,6 +245,10 @@ impl MultichamberParams {
     /// beyond T2 on the old one (`lead_confirm`). An opening whose predicted kick exceeds
     /// 650 N (at the sedan's 70 N/mm) waits for the stroke, or lets the inversion pass.
     ///
+    /// The kick-free tolerance is the paper's residual kick (~90 N) at the sedan's 70 N/mm:
+    /// 1.3 mm. When a backup opening ends a re-referenced manoeuvre, every corner still waiting
+    /// opens with it (`release_together`).
+    ///
     /// An alternation faster than the car's response (inversions less than 0.45 s apart, a
     /// slalom above ~1.1 Hz) is held closed: re-referencing at every reversal would switch and
     /// kick at every reversal for a car that never reaches either side's steady state, and the
@@ -248,6 +265,8 @@ impl MultichamberParams {
             kick_cap_n: 650.0,
             inversion_min_phase_secs: 0.45,
             release_dwell_secs: 0.05,
+            release_together: true,
+            kick_tolerance_m: 0.0013,
             ..Self::improved()
         }
     }
@@ -551,6 +570,32 @@ pub(crate) fn step(
     }
 }
 
+/// The release together ([`MultichamberParams::release_together`]), after every corner's
+/// step: when a corner opened by the backup timer this step, every corner still waiting in
+/// WAIT_OPEN opens with it. Corners FL, FR, RL, RR.
+pub(crate) fn release_together(
+    p: &MultichamberParams,
+    corners: &mut [CornerState; 4],
+    signals: &[CornerSignals; 4],
+    events: &mut [Option<ValveEvent>; 4],
+) {
+    let released =
+        |e: &Option<ValveEvent>| matches!(e, Some(ValveEvent::Opened(OpenReason::BackupTimer)));
+    if !p.release_together || !events.iter().any(released) {
+        return;
+    }
+    for ((c, s), event) in corners.iter_mut().zip(signals).zip(events.iter_mut()) {
+        let ready = event.is_none()
+            && c.mode == CornerMode::WaitOpen
+            && c.dwell_ok(s.time_secs, p.min_switch_interval_secs)
+            && c.closing.is_some_and(|k| p.kick_within_cap(&k, s.stroke_m));
+        if ready {
+            c.open(s.time_secs, CornerMode::Soft);
+            *event = Some(ValveEvent::Opened(OpenReason::ReleasedTogether));
+        }
+    }
+}
+
 /// Closes the valve on this step's stroke and load and sets the latches for the new side:
 /// inv_armed false if the filters disagree (a closing during an inversion must not trigger
 /// #2 at once), the lead disarmed if it already holds for the new side.
@@ -795,6 +840,109 @@ mod tests {
         assert_eq!(
             step(&p, &mut c, &signals(1.002, 100.0, 300.0, 0.00899)),
             Some(ValveEvent::Opened(OpenReason::KickFree))
+        );
+    }
+
+    #[test]
+    fn a_backup_opening_releases_the_corners_waiting_with_it() {
+        // FL and RR closed loaded at +7 mm, FR and RL unloaded at −7 mm. At 1 s the loads of FL
+        // and FR fall below T2, RL's at 1.2 s; RR stays loaded (HARD). Strokes: FL 3 mm short of
+        // z_c (210 N), FR 10 mm short (700 N, beyond the cap), RL 3 mm short.
+        let p = MultichamberParams {
+            release_together: true,
+            kick_rate_n_per_m: 70_000.0,
+            kick_cap_n: 650.0,
+            ..MultichamberParams::paper()
+        };
+        let closed = || {
+            [
+                closed_at(0.007, 400.0),
+                closed_at(-0.007, -400.0),
+                closed_at(-0.007, -400.0),
+                closed_at(0.007, 400.0),
+            ]
+        };
+        let strokes = [0.010, -0.017, -0.010, 0.007];
+        let at = |t: f64, loads: [f64; 4], strokes: [f64; 4]| -> [CornerSignals; 4] {
+            std::array::from_fn(|i| signals(t, loads[i], loads[i].signum() * 300.0, strokes[i]))
+        };
+        let step_all =
+            |p: &MultichamberParams, corners: &mut [CornerState; 4], s: [CornerSignals; 4]| {
+                let mut events: [Option<ValveEvent>; 4] =
+                    std::array::from_fn(|i| step(p, &mut corners[i], &s[i]));
+                release_together(p, corners, &s, &mut events);
+                events
+            };
+        let mut corners = closed();
+        let loaded = [100.0, -100.0, -400.0, 400.0];
+        let released = [100.0, -100.0, -100.0, 400.0];
+        assert_eq!(
+            step_all(&p, &mut corners, at(1.0, loaded, strokes)),
+            [None; 4]
+        );
+        assert_eq!(
+            step_all(&p, &mut corners, at(1.2, released, strokes)),
+            [None; 4]
+        );
+        assert_eq!(
+            corners.map(|c| c.mode()),
+            [
+                CornerMode::WaitOpen,
+                CornerMode::WaitOpen,
+                CornerMode::WaitOpen,
+                CornerMode::Hard
+            ]
+        );
+        // T_backup after FL began to wait: FL opens by the backup timer, RL (waiting since
+        // 1.2 s, within the cap) with it; FR (a 700 N kick) and RR (in HARD) do not.
+        assert_eq!(
+            step_all(&p, &mut corners, at(1.5, released, strokes)),
+            [
+                Some(ValveEvent::Opened(OpenReason::BackupTimer)),
+                None,
+                Some(ValveEvent::Opened(OpenReason::ReleasedTogether)),
+                None
+            ]
+        );
+        assert_eq!(corners[2].mode(), CornerMode::Soft);
+        assert_eq!(corners[2].last_switch_secs, Some(1.5));
+        assert_eq!(corners[1].mode(), CornerMode::WaitOpen);
+        assert_eq!(corners[3].mode(), CornerMode::Hard);
+
+        // A kick-free opening releases nothing: FL reaches z_c at 1.3 s, RL keeps waiting.
+        let mut corners = closed();
+        step_all(&p, &mut corners, at(1.0, loaded, strokes));
+        step_all(&p, &mut corners, at(1.2, released, strokes));
+        assert_eq!(
+            step_all(
+                &p,
+                &mut corners,
+                at(1.3, released, [0.00699, -0.017, -0.010, 0.007])
+            ),
+            [
+                Some(ValveEvent::Opened(OpenReason::KickFree)),
+                None,
+                None,
+                None
+            ]
+        );
+
+        // Off, the backup opening is FL's alone.
+        let p_off = MultichamberParams {
+            release_together: false,
+            ..p
+        };
+        let mut corners = closed();
+        step_all(&p_off, &mut corners, at(1.0, loaded, strokes));
+        step_all(&p_off, &mut corners, at(1.2, released, strokes));
+        assert_eq!(
+            step_all(&p_off, &mut corners, at(1.5, released, strokes)),
+            [
+                Some(ValveEvent::Opened(OpenReason::BackupTimer)),
+                None,
+                None,
+                None
+            ]
         );
     }
 
