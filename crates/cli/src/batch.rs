@@ -772,6 +772,31 @@ pub(crate) fn write_files(
     airride_record::commit_all(staged).map_err(|e| e.to_string())
 }
 
+/// The rules on a merge's `--out` (batch or suite shards): a directory, or a path that does
+/// not exist yet, that is not, is not inside and does not hold one of the inputs `dirs`.
+pub fn check_merge_out(dirs: &[PathBuf], out: &Path) -> Result<PathBuf, String> {
+    let out_canonical = outputs::check_dir("--out", out)?;
+    for dir in dirs {
+        let d = std::fs::canonicalize(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        if out_canonical == d || out_canonical.starts_with(&d) || d.starts_with(&out_canonical) {
+            return Err(format!(
+                "--out {} {} the input {}: merge would overwrite the shards it reads; give \
+                 another --out",
+                out.display(),
+                if out_canonical == d {
+                    "is"
+                } else if out_canonical.starts_with(&d) {
+                    "is inside"
+                } else {
+                    "holds"
+                },
+                dir.display()
+            ));
+        }
+    }
+    Ok(out_canonical)
+}
+
 /// Why `merge` wrote nothing.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum MergeError {
@@ -844,26 +869,7 @@ fn read_shard(dir: &Path) -> Result<(BatchInfo, Vec<Row>), MergeError> {
 /// (named); rows that do not belong to their shard.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Merged, MergeError> {
     let refused = MergeError::Refused;
-    let out_canonical = outputs::check_dir("--out", out).map_err(refused)?;
-    for dir in dirs {
-        let d =
-            std::fs::canonicalize(dir).map_err(|e| refused(format!("{}: {e}", dir.display())))?;
-        if out_canonical == d || out_canonical.starts_with(&d) || d.starts_with(&out_canonical) {
-            return Err(refused(format!(
-                "--out {} {} the input {}: merge would overwrite the shards it reads; give \
-                 another --out",
-                out.display(),
-                if out_canonical == d {
-                    "is"
-                } else if out_canonical.starts_with(&d) {
-                    "is inside"
-                } else {
-                    "holds"
-                },
-                dir.display()
-            )));
-        }
-    }
+    check_merge_out(dirs, out).map_err(refused)?;
     let mut shards: Vec<(usize, &PathBuf, BatchInfo, Vec<Row>)> = Vec::new();
     for dir in dirs {
         let (info, rows) = read_shard(dir)?;

@@ -113,9 +113,11 @@ enum Command {
         #[arg(long = "allow", value_enum, value_name = "LIMIT")]
         allow: Vec<Allow>,
     },
-    /// Join the outputs of sharded batches into one summary (the unsharded batch's).
+    /// Join the outputs of sharded batches (or of a sharded suite run) into the unsharded
+    /// run's outputs.
     #[command(
-        after_help = "Example:\n  airride merge --out out/all out/shard1 out/shard2 out/shard3"
+        after_help = "Examples:\n  airride merge --out out/all out/shard1 out/shard2 out/shard3\n  \
+        airride merge --out out/handling out/s1 out/s2   # shards of airride suite --shard K/N"
     )]
     Merge {
         /// Shard output directories.
@@ -165,7 +167,8 @@ enum Command {
     #[command(
         after_help = "Examples:\n  airride suite suites/handling.toml --out out/handling\n  \
         airride suite suites/handling.toml --valves hard,basic,multichamber --jobs 2 --out out/h\n  \
-        airride suite holdout/holdout.toml --out out/holdout\n\n\
+        airride suite holdout/holdout.toml --out out/holdout\n  \
+        airride suite suites/handling.toml --shard 2/3 --out out/s2   # then: airride merge --out out/all out/s*\n\n\
         Writes OUT/summary.csv (every figure per scenario and strategy, and each normalized by hard\n\
         and by basic), OUT/summary.json, OUT/summary.md and the heatmaps OUT/heatmap-roll.{png,svg}\n\
         (peak roll / hard) and OUT/heatmap-comfort.{png,svg} (Wk rms / basic)."
@@ -187,6 +190,10 @@ enum Command {
         /// Threads (default: all cores).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Run only the K-th of N deterministic slices of the runs (1-based) and write
+        /// OUT/suite-shard.json; `airride merge` joins the shards into the whole run's outputs.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
@@ -266,11 +273,19 @@ fn run_suite(
     overrides: &[String],
     sweeps: &[String],
     jobs: Option<usize>,
+    shard: Option<&str>,
     out: &std::path::Path,
 ) -> ExitCode {
-    use airride_cli::batch::Sweep;
+    use airride_cli::batch::{Shard, Sweep};
     use airride_cli::suite::{self, Suite};
     let registry = Arc::new(Registry::bundled());
+    let shard = match shard.map(Shard::parse).transpose() {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
     let overrides = match parse_overrides(overrides) {
         Ok(o) => o,
         Err(e) => {
@@ -316,10 +331,12 @@ fn run_suite(
             return ExitCode::from(2);
         }
     }
-    let labels: Vec<String> = plans.iter().map(|p| p.label.clone()).collect();
     let jobs = jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
         .max(1);
+    if let Some(shard) = shard {
+        return run_suite_shard(&suite, &plans, &overrides, &registry, jobs, shard, out);
+    }
     let total = (suite.scenarios.len() * plans.len()) as u64;
     let bar = progress_bar(
         total,
@@ -335,31 +352,114 @@ fn run_suite(
         eprintln!("interrupted: no summary written");
         return ExitCode::from(128 + signal as u8);
     }
-    let written = suite::write(out, &suite, &labels, &rows).and_then(|mut files| {
-        if !sweeps.is_empty() {
+    let code = write_suite(out, &suite, &plans, &rows);
+    eprintln!(
+        "{} runs in {:.1} s on {jobs} threads",
+        rows.len(),
+        started.elapsed().as_secs_f64()
+    );
+    code
+}
+
+/// The outputs of a whole suite run (the summary, the heatmaps, the front when a column has
+/// swept settings), printed as `airride suite` prints them: 0 if every run is ok, 1 if one
+/// failed or a file could not be written.
+fn write_suite(
+    out: &std::path::Path,
+    suite: &airride_cli::suite::Suite,
+    plans: &[airride_cli::suite::Plan],
+    rows: &[airride_cli::suite::SuiteRow],
+) -> ExitCode {
+    use airride_cli::suite;
+    let labels: Vec<String> = plans.iter().map(|p| p.label.clone()).collect();
+    let swept = plans.iter().any(|p| !p.overrides.is_empty());
+    let written = suite::write(out, suite, &labels, rows).and_then(|mut files| {
+        if swept {
             files.extend(suite::write_front(
                 out,
-                &suite,
-                &suite::front(&suite, &plans, &rows),
+                suite,
+                &suite::front(suite, plans, rows),
             )?);
         }
         Ok(files)
     });
     match written {
         Ok(files) => {
-            print!("{}", suite::to_markdown(&suite, &rows));
+            print!("{}", suite::to_markdown(suite, rows));
             for f in files {
                 println!("wrote {}", f.display());
             }
-            eprintln!(
-                "{} runs in {:.1} s on {jobs} threads",
-                rows.len(),
-                started.elapsed().as_secs_f64()
-            );
             if rows.iter().all(|r| r.status == "ok") {
                 ExitCode::SUCCESS
             } else {
                 ExitCode::from(1)
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// `airride suite … --shard K/N`: this shard's runs into OUT/suite-shard.json, nothing else.
+fn run_suite_shard(
+    suite: &airride_cli::suite::Suite,
+    plans: &[airride_cli::suite::Plan],
+    overrides: &[(String, String)],
+    registry: &Arc<Registry>,
+    jobs: usize,
+    shard: airride_cli::batch::Shard,
+    out: &std::path::Path,
+) -> ExitCode {
+    use airride_cli::suite::{self, SuiteShard};
+    let total = suite.scenarios.len() * plans.len();
+    let mine = (0..total)
+        .filter(|i| i % shard.count == shard.index - 1)
+        .count();
+    let bar = progress_bar(
+        mine as u64,
+        true,
+        "{bar:40} {pos}/{len} runs ({elapsed}, {eta} left)",
+    );
+    let started = Instant::now();
+    let rows = suite::run_shard(
+        suite,
+        plans,
+        overrides,
+        registry,
+        jobs,
+        shard,
+        &|done, _| bar.set_position(done as u64),
+    );
+    bar.finish_and_clear();
+    if let Some(signal) = airride_cli::interrupt::requested() {
+        eprintln!("interrupted: no shard written");
+        return ExitCode::from(128 + signal as u8);
+    }
+    let failed = rows.iter().any(|(_, r)| r.status != "ok");
+    let file = SuiteShard {
+        airride_version: env!("CARGO_PKG_VERSION").to_owned(),
+        suite: suite.clone(),
+        plans: plans.to_vec(),
+        overrides: overrides.to_vec(),
+        shard: format!("{}/{}", shard.index, shard.count),
+        total,
+        rows,
+    };
+    match suite::write_shard(out, &file) {
+        Ok(path) => {
+            println!(
+                "shard {}: {mine} of {total} runs in {:.1} s on {jobs} threads; wrote {}",
+                file.shard,
+                started.elapsed().as_secs_f64(),
+                path.display()
+            );
+            println!("join the shards with: airride merge --out DIR SHARD_DIR...");
+            if failed {
+                ExitCode::from(1)
+            } else {
+                ExitCode::SUCCESS
             }
         }
         Err(e) => {
@@ -524,8 +624,17 @@ fn main() -> ExitCode {
             overrides,
             sweeps,
             jobs,
+            shard,
             out,
-        } => run_suite(&suite, valves, &overrides, &sweeps, jobs, &out),
+        } => run_suite(
+            &suite,
+            valves,
+            &overrides,
+            &sweeps,
+            jobs,
+            shard.as_deref(),
+            &out,
+        ),
         Command::Bench { scenarios, json } => {
             let scratch =
                 std::env::temp_dir().join(format!("airride-bench-{}", std::process::id()));
@@ -883,6 +992,40 @@ fn batch(request: BatchRequest) -> ExitCode {
 
 fn merge(dirs: Vec<PathBuf>, out: PathBuf) -> ExitCode {
     use airride_cli::batch::MergeError;
+    use airride_cli::suite;
+    let suites = dirs.iter().filter(|d| suite::is_shard_dir(d)).count();
+    if suites > 0 {
+        if suites < dirs.len() {
+            eprintln!(
+                "error: {} of the {} directories hold suite shards ({}) and the others do not: \
+                 merge joins the shards of one batch or of one suite run",
+                suites,
+                dirs.len(),
+                suite::SHARD_FILE
+            );
+            return ExitCode::from(2);
+        }
+        if let Err(e) = airride_cli::batch::check_merge_out(&dirs, &out) {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+        return match suite::merge_shards(&dirs) {
+            Ok((s, plans, rows)) => {
+                let code = write_suite(&out, &s, &plans, &rows);
+                eprintln!(
+                    "merged {} runs from {} shards into {}",
+                    rows.len(),
+                    dirs.len(),
+                    out.display()
+                );
+                code
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        };
+    }
     let merged = match airride_cli::batch::merge_into(&dirs, &out) {
         Ok(m) => m,
         Err(e @ MergeError::Refused(_)) => {

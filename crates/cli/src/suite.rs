@@ -61,7 +61,7 @@ struct EntryFile {
 }
 
 /// A suite: its scenarios (paths resolved) and default strategies.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Suite {
     /// The suite file.
     pub path: PathBuf,
@@ -121,7 +121,7 @@ impl Suite {
 }
 
 /// The figures of one run (SI inside; degrees where the name says so).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct SuiteMetrics {
     /// Largest |roll| [deg].
     pub peak_roll_deg: f64,
@@ -153,7 +153,7 @@ pub struct SuiteMetrics {
 }
 
 /// One row of a suite's summary.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SuiteRow {
     /// The scenario file.
     pub scenario: String,
@@ -169,7 +169,7 @@ pub struct SuiteRow {
 
 /// One column of a suite run: `strategy` run under `label` with `overrides` of its own (after
 /// the run's common ones). Without sweeps the label is the strategy's name.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
     /// The name the rows carry (`multichamber`, `multichamber[controller.kick_cap_n=650]`).
     pub label: String,
@@ -251,21 +251,12 @@ pub fn run_plans(
     jobs: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Vec<SuiteRow> {
-    let combos: Vec<(&Path, &Plan)> = suite
-        .scenarios
-        .iter()
-        .flat_map(|(p, _)| plans.iter().map(move |plan| (p.as_path(), plan)))
-        .collect();
+    let combos = combinations(suite, plans);
     let total = combos.len();
     let slots = crate::batch::run_indexed(
         &combos,
         jobs,
-        |&(scenario, plan)| {
-            let all = plan.overrides_after(overrides);
-            let mut row = run_one(scenario, &plan.strategy, &all, registry);
-            row.strategy.clone_from(&plan.label);
-            row
-        },
+        |&(scenario, plan)| run_column(scenario, plan, overrides, registry),
         &|done| progress(done, total),
     );
     slots
@@ -281,6 +272,184 @@ pub fn run_plans(
             })
         })
         .collect()
+}
+
+/// The (scenario, column) runs of `plans` on `suite`, scenario then column: the order of the
+/// rows, and what `--shard` slices.
+fn combinations<'a>(suite: &'a Suite, plans: &'a [Plan]) -> Vec<(&'a Path, &'a Plan)> {
+    suite
+        .scenarios
+        .iter()
+        .flat_map(|(p, _)| plans.iter().map(move |plan| (p.as_path(), plan)))
+        .collect()
+}
+
+/// One run of column `plan` on `scenario`; the row carries the column's label.
+fn run_column(
+    scenario: &Path,
+    plan: &Plan,
+    overrides: &[(String, String)],
+    registry: &Arc<Registry>,
+) -> SuiteRow {
+    let all = plan.overrides_after(overrides);
+    let mut row = run_one(scenario, &plan.strategy, &all, registry);
+    row.strategy.clone_from(&plan.label);
+    row
+}
+
+/// What one shard of a suite run (`airride suite … --shard K/N`) writes to `OUT/suite-shard.json`:
+/// the whole run's description (the suite with its tags, the columns, the common overrides and
+/// the number of runs) and this shard's rows with their positions in the whole run. `airride
+/// merge` joins the shards of one run into the outputs the unsharded run writes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SuiteShard {
+    /// The airride version that ran it: shards of two versions do not merge.
+    pub airride_version: String,
+    /// The suite, its scenarios resolved as when it ran.
+    pub suite: Suite,
+    /// The columns of the run ([`plans`]).
+    pub plans: Vec<Plan>,
+    /// The overrides every run got.
+    pub overrides: Vec<(String, String)>,
+    /// This shard, `K/N`.
+    pub shard: String,
+    /// Runs in the whole run (scenarios × columns).
+    pub total: usize,
+    /// This shard's rows, each with its position in the whole run.
+    pub rows: Vec<(usize, SuiteRow)>,
+}
+
+/// The file a shard writes in its output directory.
+pub const SHARD_FILE: &str = "suite-shard.json";
+
+/// [`run_plans`] for one `shard` of the run: every `N`-th of its (scenario, column) runs from
+/// the `K`-th, in scenario-then-column order; each row with its position in the whole run.
+/// Runs an interrupt left undone are not returned: check `interrupt::requested` before writing.
+pub fn run_shard(
+    suite: &Suite,
+    plans: &[Plan],
+    overrides: &[(String, String)],
+    registry: &Arc<Registry>,
+    jobs: usize,
+    shard: crate::batch::Shard,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<(usize, SuiteRow)> {
+    let combos: Vec<(usize, &Path, &Plan)> = combinations(suite, plans)
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| i % shard.count == shard.index - 1)
+        .map(|(i, (p, plan))| (i, p, plan))
+        .collect();
+    let total = combos.len();
+    let slots = crate::batch::run_indexed(
+        &combos,
+        jobs,
+        |&(_, scenario, plan)| run_column(scenario, plan, overrides, registry),
+        &|done| progress(done, total),
+    );
+    slots
+        .into_iter()
+        .zip(&combos)
+        .filter_map(|(row, &(i, _, _))| row.map(|r| (i, r)))
+        .collect()
+}
+
+/// Writes `OUT/suite-shard.json` (and nothing else: a shard's own summary would judge a
+/// strategy on part of the suite).
+pub fn write_shard(out: &Path, shard: &SuiteShard) -> Result<PathBuf, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let json = serde_json::to_string_pretty(shard).map_err(|e| e.to_string())? + "\n";
+    let written = crate::batch::write_files(out, &[(SHARD_FILE, json)], Vec::new())?;
+    Ok(written
+        .into_iter()
+        .next()
+        .unwrap_or_else(|| out.join(SHARD_FILE)))
+}
+
+/// Whether `dir` holds a suite shard (rather than a batch's).
+pub fn is_shard_dir(dir: &Path) -> bool {
+    dir.join(SHARD_FILE).is_file()
+}
+
+/// Joins the shards in `dirs` into the whole run: its suite, columns and rows in the unsharded
+/// order. Errors name the directory and the rule: a directory without a shard file; shards of
+/// different runs (suite, columns, overrides, version) or shard counts; a shard given twice or
+/// missing (named); a row out of its shard. (An interrupted shard writes no file.)
+pub fn merge_shards(dirs: &[PathBuf]) -> Result<(Suite, Vec<Plan>, Vec<SuiteRow>), String> {
+    let mut shards: Vec<(PathBuf, SuiteShard, crate::batch::Shard)> = Vec::new();
+    for dir in dirs {
+        let path = dir.join(SHARD_FILE);
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let s: SuiteShard =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let k = crate::batch::Shard::parse(&s.shard)
+            .map_err(|e| format!("{}: field `shard`: {e}", path.display()))?;
+        if let Some((first_dir, first, k0)) = shards.first() {
+            let same_run = first.airride_version == s.airride_version
+                && first.suite == s.suite
+                && first.plans == s.plans
+                && first.overrides == s.overrides
+                && first.total == s.total;
+            if !same_run {
+                return Err(format!(
+                    "{} is a shard of another suite run than {} (its suite, strategies, \
+                     sweeps, --set or airride version differ): merge joins the shards of one run",
+                    dir.display(),
+                    first_dir.display()
+                ));
+            }
+            if k.count != k0.count {
+                return Err(format!(
+                    "{} is shard {} but {} is shard {}: the shards of one merge are K/N with \
+                     the same N",
+                    dir.display(),
+                    s.shard,
+                    first_dir.display(),
+                    first.shard
+                ));
+            }
+        }
+        if let Some((other, _, _)) = shards.iter().find(|(_, _, o)| o.index == k.index) {
+            return Err(format!(
+                "shard {} is given twice: {} and {}",
+                s.shard,
+                other.display(),
+                dir.display()
+            ));
+        }
+        shards.push((dir.clone(), s, k));
+    }
+    let Some((_, first, k0)) = shards.first() else {
+        return Err("merge needs at least one shard directory".to_owned());
+    };
+    let missing: Vec<String> = (1..=k0.count)
+        .filter(|i| !shards.iter().any(|(_, _, k)| k.index == *i))
+        .map(|i| format!("{i}/{}", k0.count))
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("missing shards: {}", missing.join(", ")));
+    }
+    let (suite, plans, total) = (first.suite.clone(), first.plans.clone(), first.total);
+    let mut slots: Vec<Option<SuiteRow>> = vec![None; total];
+    for (dir, s, k) in shards {
+        for (i, row) in s.rows {
+            if i >= total || i % k.count != k.index - 1 || slots[i].is_some() {
+                return Err(format!(
+                    "{}: row {i} does not belong to shard {}",
+                    dir.display(),
+                    s.shard
+                ));
+            }
+            slots[i] = Some(row);
+        }
+    }
+    let rows = slots
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| r.ok_or_else(|| format!("run {i} of {total} is in no shard")))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((suite, plans, rows))
 }
 
 /// One column of a sweep on the handling–comfort front.

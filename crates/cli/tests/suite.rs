@@ -179,3 +179,114 @@ fn a_sweep_runs_the_references_once_and_every_setting_beside_the_defaults() {
     assert!((gain(default) - 0.891).abs() < 0.01, "{default:?}");
     assert_eq!(default.gains_missed, 1);
 }
+
+/// `airride suite --shard K/N` and `airride merge`: the shards of a swept run join into the
+/// unsharded run's files, byte for byte (summary, targets, heatmaps, front); a missing shard,
+/// a shard given twice, shards of another run and a mix with batch outputs are refused with
+/// exit 2 and nothing written.
+#[test]
+fn suite_shards_merge_into_the_unsharded_outputs() {
+    use std::process::Command;
+    let airride = env!("CARGO_BIN_EXE_airride");
+    let dir = temp_dir("shards");
+    let scenarios = root().join("scenarios");
+    let file = write_suite(
+        &dir,
+        &format!(
+            "name = \"small\"\n\
+             [[scenario]]\npath = \"{}\"\ntags = [\"paper-gain\"]\n\
+             [[scenario]]\npath = \"{}\"\ntags = [\"turn-exit\"]\n",
+            scenarios.join("paper-chicane.toml").display(),
+            scenarios.join("turn-exit-fast-overshoot.toml").display()
+        ),
+    );
+    let run = |extra: &[&str], out: &Path| {
+        let mut args = vec![
+            "suite".to_owned(),
+            file.display().to_string(),
+            "--valves".to_owned(),
+            "hard,basic,multichamber".to_owned(),
+            "--sweep".to_owned(),
+            "controller.kick_cap_n=200,inf".to_owned(),
+            "--jobs".to_owned(),
+            "2".to_owned(),
+            "--out".to_owned(),
+            out.display().to_string(),
+        ];
+        args.extend(extra.iter().map(|s| (*s).to_owned()));
+        Command::new(airride).args(&args).output().expect("runs")
+    };
+    let merge = |out: &Path, inputs: &[&Path]| {
+        let mut cmd = Command::new(airride);
+        cmd.arg("merge").arg("--out").arg(out).args(inputs);
+        cmd.output().expect("runs")
+    };
+    let whole = dir.join("whole");
+    assert!(run(&[], &whole).status.success());
+    let shards: Vec<PathBuf> = (1..=3).map(|k| dir.join(format!("s{k}"))).collect();
+    for (k, out) in shards.iter().enumerate() {
+        let o = run(&["--shard", &format!("{}/3", k + 1)], out);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        // A shard writes its rows only: a summary of part of the suite would judge on part.
+        let names: Vec<String> = std::fs::read_dir(out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, [suite::SHARD_FILE]);
+    }
+    let merged = dir.join("merged");
+    let refs: Vec<&Path> = shards.iter().map(PathBuf::as_path).collect();
+    let o = merge(&merged, &[refs[2], refs[0], refs[1]]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in [
+        "summary.csv",
+        "summary.json",
+        "summary.md",
+        "front.csv",
+        "front-kick.svg",
+        "heatmap-roll.svg",
+        "heatmap-comfort.png",
+    ] {
+        let a = std::fs::read(whole.join(name)).unwrap();
+        let b = std::fs::read(merged.join(name)).unwrap();
+        assert!(
+            a == b,
+            "{name} differs between the whole run and the merged shards"
+        );
+    }
+
+    // Refused, exit 2, nothing written.
+    let refused = |o: std::process::Output, needle: &str, out: &Path| {
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(needle), "{err}");
+        assert!(!out.exists(), "{} was written", out.display());
+    };
+    let out = dir.join("refused");
+    refused(merge(&out, &refs[..2]), "missing shards: 3/3", &out);
+    refused(
+        merge(&out, &[refs[0], refs[0], refs[1]]),
+        "given twice",
+        &out,
+    );
+    let other = dir.join("other");
+    let o = run(
+        &["--shard", "3/3", "--set", "driver.speed.target_kmh=70"],
+        &other,
+    );
+    assert!(o.status.success());
+    refused(
+        merge(&out, &[refs[0], refs[1], other.as_path()]),
+        "another suite run",
+        &out,
+    );
+    refused(
+        merge(&out, &[refs[0], whole.as_path()]),
+        "suite shards",
+        &out,
+    );
+    let o = run(&["--shard", "4/3"], &dir.join("bad"));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--shard `4/3`"));
+    std::fs::remove_dir_all(&dir).ok();
+}
