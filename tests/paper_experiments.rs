@@ -16,17 +16,16 @@ const SLIDERS: &str = "../vehicles/sedan-sliders.toml";
 
 /// `multichamber` calibrated for the slider car (README, "Results on the full car"): the steering
 /// lead at 2 rad/s and 3° past the centre, the re-close after t_min, no kick cap, no confirmation
-/// by the load, each corner released on its own, the kick-free tolerance of the paper's spring
-/// (2 mm at 45 N/mm). The bundled defaults are the sedan's: on the slider car, whose springs carry
-/// all of the load transfer, they wait for 10.5° and keep 11 % of the gain.
-const SLIDER_CALIBRATION: [(&str, &str); 8] = [
+/// by the load, the kick-free tolerance of the paper's spring (2 mm at 45 N/mm). The bundled
+/// defaults are the sedan's: on the slider car, whose springs carry all of the load transfer, they
+/// wait for 10.5° and keep 11 % of the gain.
+const SLIDER_CALIBRATION: [(&str, &str); 7] = [
     ("controller.steering_lead_min_rate_radps", "2"),
     ("controller.steering_lead_min_angle_deg", "3"),
     ("controller.inversion_open_secs", "0"),
     ("controller.kick_cap_n", "inf"),
     ("controller.kick_rate_n_per_m", "45000"),
     ("controller.lead_confirm", "false"),
-    ("controller.release_together", "false"),
     ("controller.kick_tolerance_m", "0.002"),
 ];
 

@@ -97,6 +97,7 @@ mod tests {
             stroke_m: 0.004,
             lead_radps: 0.0,
             lead_angle_rad: 0.0,
+            others_capped: false,
         }
     }
 

@@ -28,7 +28,8 @@ pub(crate) fn factories() -> Vec<Arc<dyn StrategyFactory>> {
             name: "multichamber",
             summary: "the paper's logic with airride's refinements, calibrated for the \
                       bundled sedan: early inversion, a steering lead confirmed by the load, \
-                      committed and stroke-timed re-close, a kick cap, slaloms held closed",
+                      committed and stroke-timed re-close, a kick cap, slaloms held closed, \
+                      corners opened together",
             preset: MultichamberParams::airride(),
         }),
     ]
@@ -223,6 +224,11 @@ const MULTICHAMBER_FIELDS: &[Field<MultichamberParams>] = &[
     flag!(
         lead_confirm,
         "the steering lead also needs F_fast moving to the new side (inversion_min_rate)"
+    ),
+    number!(
+        inversion_sync_secs,
+        "s",
+        "an inversion opening waits this long at most for the corners held back by the kick cap"
     ),
     flag!(
         release_together,

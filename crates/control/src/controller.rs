@@ -215,6 +215,14 @@ impl ValveController {
         let estimate: LoadTransferEstimate =
             self.estimator
                 .update(&mut state.estimate, inputs.ax_mps2, inputs.ay_mps2, dt_secs);
+        // Which corners' inversion openings wait on the kick cap, from the state the step
+        // starts with (the inversion sync of `multichamber`).
+        let capped: [bool; 4] = std::array::from_fn(|i| match &self.kind {
+            ControllerKind::Multichamber(p) if p.inversion_sync_secs > 0.0 => {
+                multichamber::waits_on_cap(p, &state.corners[i], inputs.stroke_m[i])
+            }
+            _ => false,
+        });
         let signals: [CornerSignals; 4] = std::array::from_fn(|i| CornerSignals {
             time_secs: inputs.time_secs,
             raw_n: estimate.raw_n[i],
@@ -224,6 +232,7 @@ impl ValveController {
             stroke_m: inputs.stroke_m[i],
             lead_radps: Corner::ALL[i].lateral_sign() * inputs.steering_wheel_rate_radps,
             lead_angle_rad: Corner::ALL[i].lateral_sign() * inputs.steering_wheel_rad,
+            others_capped: (0..4).any(|j| j != i && capped[j]),
         });
         let mut events: [Option<ValveEvent>; 4] = std::array::from_fn(|i| {
             let corner = &mut state.corners[i];

@@ -211,6 +211,9 @@ pub struct CornerState {
     pub(crate) released_since_secs: Option<f64>,
     /// Whether the corner let an inversion pass as an alternation since it closed.
     pub(crate) alternating: bool,
+    /// Since when a pending inversion opening has been within the kick cap while another
+    /// corner's waits on it (`inversion_sync_secs`).
+    pub(crate) sync_since_secs: Option<f64>,
 }
 
 impl CornerState {
@@ -230,6 +233,7 @@ impl CornerState {
             phase_start_secs: None,
             released_since_secs: None,
             alternating: false,
+            sync_since_secs: None,
         }
     }
 
@@ -306,6 +310,9 @@ pub(crate) struct CornerSignals {
     /// The steering-wheel angle mapped the same way \[rad\]: > 0 steers towards loading this
     /// corner.
     pub lead_angle_rad: f64,
+    /// Another corner's inversion opening waits, at the previous step, for its stroke to come
+    /// within the kick cap (see `MultichamberParams::inversion_sync_secs`).
+    pub others_capped: bool,
 }
 
 /// What one corner's controller did in a step, for logging and for tests.

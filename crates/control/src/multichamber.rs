@@ -174,6 +174,13 @@ pub struct MultichamberParams {
     /// its own. A kick-free opening releases nothing: the corners still waiting may find their
     /// own kick-free stroke. Default off.
     pub release_together: bool,
+    /// Inversion openings together (proposal): an inversion opening within the kick cap waits,
+    /// for at most this long after its own detection \[s\], while another corner's inversion
+    /// opening waits for its stroke to come within the cap. The four corners of a reversal then
+    /// open within a step of each other, and their kicks (of opposite signs left and right)
+    /// cancel in heave and pitch instead of following each other over tens of milliseconds.
+    /// Default 0 (each corner opens as soon as its own cap allows).
+    pub inversion_sync_secs: f64,
 }
 
 impl Default for MultichamberParams {
@@ -218,6 +225,7 @@ impl MultichamberParams {
             inversion_open_secs: 0.0,
             lead_confirm: false,
             release_together: false,
+            inversion_sync_secs: 0.0,
         }
     }
 
@@ -247,7 +255,8 @@ impl MultichamberParams {
     ///
     /// The kick-free tolerance is the paper's residual kick (~90 N) at the sedan's 70 N/mm:
     /// 1.3 mm. When a backup opening ends a re-referenced manoeuvre, every corner still waiting
-    /// opens with it (`release_together`).
+    /// opens with it (`release_together`); at a reversal, a corner ready to open waits up to
+    /// 30 ms for the corners the kick cap holds back (`inversion_sync_secs`).
     ///
     /// An alternation faster than the car's response (inversions less than 0.45 s apart, a
     /// slalom above ~1.1 Hz) is held closed: re-referencing at every reversal would switch and
@@ -266,6 +275,7 @@ impl MultichamberParams {
             inversion_min_phase_secs: 0.45,
             release_dwell_secs: 0.05,
             release_together: true,
+            inversion_sync_secs: 0.03,
             kick_tolerance_m: 0.0013,
             ..Self::improved()
         }
@@ -302,6 +312,7 @@ impl MultichamberParams {
         non_negative("inversion_min_phase_secs", self.inversion_min_phase_secs)?;
         non_negative("release_dwell_secs", self.release_dwell_secs)?;
         non_negative("inversion_open_secs", self.inversion_open_secs)?;
+        non_negative("inversion_sync_secs", self.inversion_sync_secs)?;
         // Named and valued as in `[controller]`, in degrees.
         non_negative(
             "steering_lead_min_angle_deg",
@@ -424,12 +435,21 @@ pub(crate) fn step(
                 }
                 if let Some(reason) = detected {
                     let since = *c.pending_since_secs.get_or_insert(t);
-                    if !dwell_ok || !p.kick_within_cap(&k, s.stroke_m) {
+                    let ready = dwell_ok && p.kick_within_cap(&k, s.stroke_m);
+                    // Ready, but another corner of the reversal still waits on the cap: wait
+                    // for it, at most inversion_sync_secs from now.
+                    let sync = ready
+                        && s.others_capped
+                        && p.inversion_sync_secs > 0.0
+                        && t - *c.sync_since_secs.get_or_insert(t)
+                            < p.inversion_sync_secs - TIME_SLACK_SECS;
+                    if !ready || sync {
                         if t - since >= p.backup_secs - TIME_SLACK_SECS && dwell_ok {
                             // The stroke never came within the kick cap: no re-referencing
                             // for this inversion; the corner stays closed, as a hard one.
                             c.inversion_pending = None;
                             c.pending_since_secs = None;
+                            c.sync_since_secs = None;
                             c.inversion_armed = false;
                             c.lead_armed = false;
                             return None;
@@ -438,6 +458,7 @@ pub(crate) fn step(
                         return None;
                     }
                     c.pending_since_secs = None;
+                    c.sync_since_secs = None;
                     c.open(t, CornerMode::InvOpen);
                     c.inversion_reason = Some(reason);
                     c.inversion_armed = false;
@@ -570,6 +591,12 @@ pub(crate) fn step(
     }
 }
 
+/// Whether `c`'s inversion opening waits for its stroke to come within the kick cap (at
+/// `stroke_m`): the input of the other corners' [`CornerSignals::others_capped`].
+pub(crate) fn waits_on_cap(p: &MultichamberParams, c: &CornerState, stroke_m: f64) -> bool {
+    c.inversion_pending.is_some() && c.closing.is_some_and(|k| !p.kick_within_cap(&k, stroke_m))
+}
+
 /// The release together ([`MultichamberParams::release_together`]), after every corner's
 /// step: when a corner opened by the backup timer this step, every corner still waiting in
 /// WAIT_OPEN opens with it. Corners FL, FR, RL, RR.
@@ -621,6 +648,7 @@ mod tests {
             stroke_m,
             lead_radps: 0.0,
             lead_angle_rad: 0.0,
+            others_capped: false,
         }
     }
 
@@ -744,6 +772,7 @@ mod tests {
             fast_rate_n_per_s: rate_n_per_s,
             lead_radps: -5.0,
             lead_angle_rad: -12f64.to_radians(),
+            others_capped: false,
             ..signals(t, 400.0, 400.0, 0.005)
         };
         // The car does not follow (the load steady): nothing.
@@ -762,6 +791,7 @@ mod tests {
         let mut c = closed_at(0.0, 400.0);
         let early = CornerSignals {
             lead_angle_rad: -10f64.to_radians(),
+            others_capped: false,
             ..counter(0.5, 250.0, -3000.0)
         };
         assert_eq!(step(&p, &mut c, &early), None);
@@ -947,6 +977,49 @@ mod tests {
     }
 
     #[test]
+    fn an_inversion_opening_waits_for_the_corners_held_back_by_the_kick_cap() {
+        // Closed at +7 mm by a +400 N load; at 1 s the load is −400 N against a slow +300 N:
+        // the paper's inversion. The stroke, 2 mm, is 5 mm from z_c (350 N, within the cap).
+        let p = MultichamberParams {
+            kick_rate_n_per_m: 70_000.0,
+            kick_cap_n: 650.0,
+            inversion_sync_secs: 0.03,
+            ..MultichamberParams::paper()
+        };
+        let at = |t: f64, stroke_m: f64, others_capped: bool| CornerSignals {
+            others_capped,
+            ..signals(t, -400.0, 300.0, stroke_m)
+        };
+        let opened = Some(ValveEvent::Opened(OpenReason::Inversion));
+        // Alone, it opens at once.
+        let mut c = closed_at(0.007, 400.0);
+        assert_eq!(step(&p, &mut c, &at(1.0, 0.002, false)), opened);
+        // While another corner waits on the cap it waits too, 30 ms at most…
+        let mut c = closed_at(0.007, 400.0);
+        assert_eq!(step(&p, &mut c, &at(1.0, 0.002, true)), None);
+        assert_eq!(step(&p, &mut c, &at(1.029, 0.002, true)), None);
+        assert_eq!(step(&p, &mut c, &at(1.030, 0.002, true)), opened);
+        // …and opens as soon as the other is within the cap.
+        let mut c = closed_at(0.007, 400.0);
+        assert_eq!(step(&p, &mut c, &at(1.0, 0.002, true)), None);
+        assert_eq!(step(&p, &mut c, &at(1.012, 0.002, false)), opened);
+        // Without the sync the signal changes nothing.
+        let p0 = MultichamberParams {
+            inversion_sync_secs: 0.0,
+            ..p
+        };
+        let mut c = closed_at(0.007, 400.0);
+        assert_eq!(step(&p0, &mut c, &at(1.0, 0.002, true)), opened);
+        // What the other corners see: a corner whose inversion waits on the cap (a 10 mm
+        // swing, 700 N), and no longer once its stroke comes within it.
+        let mut c = closed_at(0.007, 400.0);
+        assert_eq!(step(&p, &mut c, &at(1.0, -0.003, false)), None);
+        assert!(waits_on_cap(&p, &c, -0.003));
+        assert!(!waits_on_cap(&p, &c, 0.0));
+        assert!(!waits_on_cap(&p, &closed_at(0.007, 400.0), -0.003));
+    }
+
+    #[test]
     fn wait_open_resumes_hard_on_the_same_side_only() {
         let p = MultichamberParams::paper();
         let mut c = closed_at(0.0, 400.0);
@@ -1067,6 +1140,7 @@ mod tests {
             stroke_m: 0.0,
             lead_radps: 0.0,
             lead_angle_rad: 0.0,
+            others_capped: false,
         };
         // s_c = +1: F 500 N falling at 5000 N/s: t_zc = 0.1 s < 0.12 s; raw at −200 N.
         assert!(p.early_inversion_seen(1.0, &s(500.0, -5000.0, -200.0)));
