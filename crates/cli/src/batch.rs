@@ -100,6 +100,12 @@ pub struct Shard {
 }
 
 impl Shard {
+    /// Whether the run at `index` (0-based, in the whole list) is this shard's: every `N`-th
+    /// from the `K`-th.
+    pub fn holds(&self, index: usize) -> bool {
+        index % self.count == self.index - 1
+    }
+
     /// Parses `K/N` with 1 ≤ K ≤ N.
     pub fn parse(text: &str) -> Result<Self, String> {
         let parsed = text
@@ -215,10 +221,7 @@ pub fn combinations(
 pub fn shard(all: Vec<Combination>, shard: Option<Shard>) -> Vec<Combination> {
     match shard {
         None => all,
-        Some(s) => all
-            .into_iter()
-            .filter(|c| c.index % s.count == s.index - 1)
-            .collect(),
+        Some(s) => all.into_iter().filter(|c| s.holds(c.index)).collect(),
     }
 }
 
@@ -910,7 +913,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Merged, MergeError> {
             )));
         }
         for r in &rows {
-            if r.index >= info.combinations || r.index % shard.count != shard.index - 1 {
+            if r.index >= info.combinations || !shard.holds(r.index) {
                 return Err(refused(format!(
                     "{}/summary.json: run {} does not belong to shard {} of {} combinations",
                     dir.display(),

@@ -414,9 +414,7 @@ fn run_suite_shard(
 ) -> ExitCode {
     use airride_cli::suite::{self, SuiteShard};
     let total = suite.scenarios.len() * plans.len();
-    let mine = (0..total)
-        .filter(|i| i % shard.count == shard.index - 1)
-        .count();
+    let mine = (0..total).filter(|&i| shard.holds(i)).count();
     let bar = progress_bar(
         mine as u64,
         true,

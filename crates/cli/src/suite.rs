@@ -251,18 +251,15 @@ pub fn run_plans(
     jobs: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Vec<SuiteRow> {
-    let combos = combinations(suite, plans);
-    let total = combos.len();
-    let slots = crate::batch::run_indexed(
-        &combos,
-        jobs,
-        |&(scenario, plan)| run_column(scenario, plan, overrides, registry),
-        &|done| progress(done, total),
-    );
+    let whole = crate::batch::Shard { index: 1, count: 1 };
+    let mut slots: Vec<Option<SuiteRow>> = vec![None; suite.scenarios.len() * plans.len()];
+    for (i, row) in run_shard(suite, plans, overrides, registry, jobs, whole, progress) {
+        slots[i] = Some(row);
+    }
     slots
         .into_iter()
-        .zip(&combos)
-        .map(|(row, &(scenario, plan))| {
+        .zip(combinations(suite, plans))
+        .map(|(row, (scenario, plan))| {
             row.unwrap_or_else(|| SuiteRow {
                 scenario: scenario.display().to_string(),
                 name: String::new(),
@@ -337,7 +334,7 @@ pub fn run_shard(
     let combos: Vec<(usize, &Path, &Plan)> = combinations(suite, plans)
         .into_iter()
         .enumerate()
-        .filter(|(i, _)| i % shard.count == shard.index - 1)
+        .filter(|(i, _)| shard.holds(*i))
         .map(|(i, (p, plan))| (i, p, plan))
         .collect();
     let total = combos.len();
@@ -434,7 +431,7 @@ pub fn merge_shards(dirs: &[PathBuf]) -> Result<(Suite, Vec<Plan>, Vec<SuiteRow>
     let mut slots: Vec<Option<SuiteRow>> = vec![None; total];
     for (dir, s, k) in shards {
         for (i, row) in s.rows {
-            if i >= total || i % k.count != k.index - 1 || slots[i].is_some() {
+            if i >= total || !k.holds(i) || slots[i].is_some() {
                 return Err(format!(
                     "{}: row {i} does not belong to shard {}",
                     dir.display(),

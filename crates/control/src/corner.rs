@@ -212,7 +212,7 @@ pub struct CornerState {
     /// Whether the corner let an inversion pass as an alternation since it closed.
     pub(crate) alternating: bool,
     /// Since when a pending inversion opening has been within the kick cap while another
-    /// corner's waits on it (`inversion_sync_secs`).
+    /// corner's waits on it (`inversion_sync_secs`); cleared with the pending inversion.
     pub(crate) sync_since_secs: Option<f64>,
 }
 
@@ -281,6 +281,14 @@ impl CornerState {
         closing
     }
 
+    /// Forgets a pending inversion opening: its source, when it was seen, and the inversion
+    /// sync's wait.
+    pub(crate) fn clear_pending(&mut self) {
+        self.inversion_pending = None;
+        self.pending_since_secs = None;
+        self.sync_since_secs = None;
+    }
+
     /// Opens the valve into `mode` (SOFT or INV_OPEN): t_sw = t.
     pub(crate) fn open(&mut self, time_secs: f64, mode: CornerMode) {
         debug_assert!(mode.valve_open());
@@ -310,8 +318,9 @@ pub(crate) struct CornerSignals {
     /// The steering-wheel angle mapped the same way \[rad\]: > 0 steers towards loading this
     /// corner.
     pub lead_angle_rad: f64,
-    /// Another corner's inversion opening waits, at the previous step, for its stroke to come
-    /// within the kick cap (see `MultichamberParams::inversion_sync_secs`).
+    /// Another corner's inversion opening waits for its stroke to come within the kick cap:
+    /// its pending inversion as the step starts, at this step's stroke (see
+    /// `MultichamberParams::inversion_sync_secs`).
     pub others_capped: bool,
 }
 

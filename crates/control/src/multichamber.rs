@@ -425,8 +425,7 @@ pub(crate) fn step(
                     // A fast alternation: stay closed through it, as a hard corner; the next
                     // phase starts now.
                     c.phase_start_secs = Some(t);
-                    c.inversion_pending = None;
-                    c.pending_since_secs = None;
+                    c.clear_pending();
                     c.inversion_armed = false;
                     c.lead_armed = false;
                     c.released_since_secs = None;
@@ -447,9 +446,7 @@ pub(crate) fn step(
                         if t - since >= p.backup_secs - TIME_SLACK_SECS && dwell_ok {
                             // The stroke never came within the kick cap: no re-referencing
                             // for this inversion; the corner stays closed, as a hard one.
-                            c.inversion_pending = None;
-                            c.pending_since_secs = None;
-                            c.sync_since_secs = None;
+                            c.clear_pending();
                             c.inversion_armed = false;
                             c.lead_armed = false;
                             return None;
@@ -457,12 +454,10 @@ pub(crate) fn step(
                         c.inversion_pending = Some(reason);
                         return None;
                     }
-                    c.pending_since_secs = None;
-                    c.sync_since_secs = None;
+                    c.clear_pending();
                     c.open(t, CornerMode::InvOpen);
                     c.inversion_reason = Some(reason);
                     c.inversion_armed = false;
-                    c.inversion_pending = None;
                     if reason == OpenReason::SteeringLead {
                         c.lead_armed = false;
                     }
@@ -549,8 +544,7 @@ pub(crate) fn step(
                 // the side being left, referenced to the new manoeuvre.
                 c.close(t, s.stroke_m, -old_sign);
                 c.inversion_armed = false;
-                c.inversion_pending = None;
-                c.pending_since_secs = None;
+                c.clear_pending();
                 c.inversion_reason = None;
                 c.lead_armed = false;
                 c.committed_since_secs = Some(t);
@@ -629,8 +623,7 @@ pub(crate) fn release_together(
 fn close(p: &MultichamberParams, c: &mut CornerState, s: &CornerSignals, disagree: bool) {
     let k: Closing = c.close(s.time_secs, s.stroke_m, s.fast_n);
     c.inversion_armed = !disagree;
-    c.inversion_pending = None;
-    c.pending_since_secs = None;
+    c.clear_pending();
     c.lead_armed = !p.lead_seen(Some(k.sign), s);
 }
 
