@@ -29,7 +29,7 @@ pub(crate) fn factories() -> Vec<Arc<dyn StrategyFactory>> {
             summary: "the paper's logic with airride's refinements, calibrated for the \
                       bundled sedan: early inversion, a steering lead confirmed by the load, \
                       committed and stroke-timed re-close, a kick cap, slaloms held closed, \
-                      corners opened together",
+                      corners opened together, held phases only re-referenced",
             preset: MultichamberParams::airride(),
         }),
     ]
@@ -233,6 +233,16 @@ const MULTICHAMBER_FIELDS: &[Field<MultichamberParams>] = &[
     flag!(
         release_together,
         "a backup opening opens every corner waiting in WAIT_OPEN with it"
+    ),
+    number!(
+        inversion_hold_secs,
+        "s",
+        "an inversion is re-referenced only after the wheel was held this long in the phase"
+    ),
+    number!(
+        inversion_hold_rate_radps,
+        "rad/s",
+        "the wheel counts as held below this steering-wheel rate"
     ),
 ];
 

@@ -214,6 +214,11 @@ pub struct CornerState {
     /// Since when a pending inversion opening has been within the kick cap while another
     /// corner's waits on it (`inversion_sync_secs`); cleared with the pending inversion.
     pub(crate) sync_since_secs: Option<f64>,
+    /// Since when the steering wheel has been held while closed (`inversion_hold_secs`).
+    pub(crate) held_since_secs: Option<f64>,
+    /// Whether the wheel was held long enough in the current closed phase for its inversion
+    /// to be re-referenced (`inversion_hold_secs`).
+    pub(crate) phase_held: bool,
 }
 
 impl CornerState {
@@ -234,6 +239,8 @@ impl CornerState {
             released_since_secs: None,
             alternating: false,
             sync_since_secs: None,
+            held_since_secs: None,
+            phase_held: false,
         }
     }
 
@@ -278,6 +285,8 @@ impl CornerState {
         self.phase_start_secs = Some(time_secs);
         self.released_since_secs = None;
         self.alternating = false;
+        self.held_since_secs = None;
+        self.phase_held = false;
         closing
     }
 

@@ -181,6 +181,20 @@ pub struct MultichamberParams {
     /// cancel in heave and pitch instead of following each other over tens of milliseconds.
     /// Default 0 (each corner opens as soon as its own cap allows).
     pub inversion_sync_secs: f64,
+    /// Re-reference only after a held phase (proposal): an inversion is re-referenced only if,
+    /// since the corner closed (or since the last inversion it let pass), the steering wheel
+    /// was held, turning slower than `inversion_hold_rate_radps`, for at least this long \[s\].
+    /// Otherwise the inversion is let pass: the corner stays closed and opens, as the basic
+    /// logic does, when the load falls below T2, at its kick-free stroke. The trapped air pays
+    /// off where the new side's load is then held too (a chicane, a turn taken and left);
+    /// through a transient where the wheel never rests (a lane change, a slalom, the first
+    /// lobe of a sine with dwell) re-referencing only adds openings and kicks in the middle of
+    /// the manoeuvre's own heave. Braking with the wheel held is a held phase. Default 0 (every
+    /// inversion is re-referenced, as in the paper).
+    pub inversion_hold_secs: f64,
+    /// The steering-wheel rate below which the wheel counts as held for
+    /// `inversion_hold_secs` \[rad/s\]. Default 0.1 rad/s (≈ 6°/s).
+    pub inversion_hold_rate_radps: f64,
 }
 
 impl Default for MultichamberParams {
@@ -226,6 +240,8 @@ impl MultichamberParams {
             lead_confirm: false,
             release_together: false,
             inversion_sync_secs: 0.0,
+            inversion_hold_secs: 0.0,
+            inversion_hold_rate_radps: 0.1,
         }
     }
 
@@ -262,6 +278,11 @@ impl MultichamberParams {
     /// slalom above ~1.1 Hz) is held closed: re-referencing at every reversal would switch and
     /// kick at every reversal for a car that never reaches either side's steady state, and the
     /// hard car does better there.
+    ///
+    /// Only a phase in which the wheel was held for 0.3 s (turning slower than 0.1 rad/s) is
+    /// re-referenced at its inversion (`inversion_hold_secs`): a lane change, a slalom or a
+    /// sine with dwell's first lobe lets its reversals pass, closed, and opens as the basic
+    /// logic does when the load falls below T2.
     pub fn airride() -> Self {
         Self {
             steering_lead: true,
@@ -276,6 +297,7 @@ impl MultichamberParams {
             release_dwell_secs: 0.05,
             release_together: true,
             inversion_sync_secs: 0.03,
+            inversion_hold_secs: 0.3,
             kick_tolerance_m: 0.0013,
             ..Self::improved()
         }
@@ -313,6 +335,8 @@ impl MultichamberParams {
         non_negative("release_dwell_secs", self.release_dwell_secs)?;
         non_negative("inversion_open_secs", self.inversion_open_secs)?;
         non_negative("inversion_sync_secs", self.inversion_sync_secs)?;
+        non_negative("inversion_hold_secs", self.inversion_hold_secs)?;
+        positive("inversion_hold_rate_radps", self.inversion_hold_rate_radps)?;
         // Named and valued as in `[controller]`, in degrees.
         non_negative(
             "steering_lead_min_angle_deg",
@@ -384,6 +408,14 @@ pub(crate) fn step(
     }
     let dwell_ok = c.dwell_ok(t, p.min_switch_interval_secs);
     let late = std::mem::take(&mut c.late_reclose);
+    if p.inversion_hold_secs > 0.0 && !c.mode.valve_open() {
+        if s.lead_radps.abs() < p.inversion_hold_rate_radps {
+            let since = *c.held_since_secs.get_or_insert(t);
+            c.phase_held |= t - since >= p.inversion_hold_secs - TIME_SLACK_SECS;
+        } else {
+            c.held_since_secs = None;
+        }
+    }
 
     match c.mode {
         CornerMode::Soft => {
@@ -432,7 +464,16 @@ pub(crate) fn step(
                     c.alternating = true;
                     return None;
                 }
-                if let Some(reason) = detected {
+                let unheld = p.inversion_hold_secs > 0.0 && !c.phase_held;
+                if detected.is_some() && unheld {
+                    // No held phase to re-reference: let the inversion pass, closed; the next
+                    // phase starts now and must be held for its own inversion to count.
+                    c.phase_start_secs = Some(t);
+                    c.clear_pending();
+                    c.inversion_armed = false;
+                    c.lead_armed = false;
+                    c.held_since_secs = None;
+                } else if let Some(reason) = detected {
                     let since = *c.pending_since_secs.get_or_insert(t);
                     let ready = dwell_ok && p.kick_within_cap(&k, s.stroke_m);
                     // Ready, but another corner of the reversal still waits on the cap: wait
@@ -788,6 +829,52 @@ mod tests {
             ..counter(0.5, 250.0, -3000.0)
         };
         assert_eq!(step(&p, &mut c, &early), None);
+    }
+
+    #[test]
+    fn only_an_inversion_after_a_held_phase_is_re_referenced() {
+        // Closed at 0 s by a +400 N load; the paper's inversion (F_fast −400 N against F_slow
+        // +300 N) at 1 s. The wheel turns at 0.5 rad/s until `held_from`, then rests.
+        let p = MultichamberParams {
+            inversion_hold_secs: 0.3,
+            ..MultichamberParams::paper()
+        };
+        let wheel = |t: f64, held_from: f64, fast_n: f64| CornerSignals {
+            lead_radps: if t < held_from { 0.5 } else { 0.02 },
+            ..signals(t, fast_n, 300.0, 0.0)
+        };
+        for (held_from, expected) in [
+            // Held 0.5 s before the inversion: re-referenced.
+            (0.5, Some(ValveEvent::Opened(OpenReason::Inversion))),
+            // Held 0.29 s: let pass, the corner stays closed.
+            (0.71, None),
+            // Never held.
+            (2.0, None),
+        ] {
+            let mut c = closed_at(0.0, 400.0);
+            for i in 1..100 {
+                let t = 0.01 * f64::from(i);
+                assert_eq!(step(&p, &mut c, &wheel(t, held_from, 400.0)), None);
+            }
+            let ev = step(&p, &mut c, &wheel(1.0, held_from, -400.0));
+            assert_eq!(ev, expected, "held from {held_from} s");
+            if expected.is_none() {
+                assert_eq!(c.mode(), CornerMode::Hard);
+                // The load then falls below T2 on the new side: it opens kick-free, as #3
+                // and #6 do (z = z_c).
+                step(&p, &mut c, &wheel(1.2, held_from, -100.0));
+                let ev = step(&p, &mut c, &wheel(1.201, held_from, -100.0));
+                assert_eq!(ev, Some(ValveEvent::Opened(OpenReason::KickFree)));
+            }
+        }
+        // Off (the paper's logic): every inversion is re-referenced, held or not.
+        let mut c = closed_at(0.0, 400.0);
+        let ev = step(
+            &MultichamberParams::paper(),
+            &mut c,
+            &wheel(1.0, 2.0, -400.0),
+        );
+        assert_eq!(ev, Some(ValveEvent::Opened(OpenReason::Inversion)));
     }
 
     #[test]
