@@ -298,6 +298,15 @@ impl CornerState {
         self.sync_since_secs = None;
     }
 
+    /// Lets a detected inversion pass without re-referencing it, the valve closed: forgets it,
+    /// disarms the detectors, and starts the next closed phase at `time_secs`.
+    pub(crate) fn let_inversion_pass(&mut self, time_secs: f64) {
+        self.phase_start_secs = Some(time_secs);
+        self.clear_pending();
+        self.inversion_armed = false;
+        self.lead_armed = false;
+    }
+
     /// Opens the valve into `mode` (SOFT or INV_OPEN): t_sw = t.
     pub(crate) fn open(&mut self, time_secs: f64, mode: CornerMode) {
         debug_assert!(mode.valve_open());

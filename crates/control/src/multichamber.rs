@@ -456,10 +456,7 @@ pub(crate) fn step(
                 if detected.is_some() && alternation {
                     // A fast alternation: stay closed through it, as a hard corner; the next
                     // phase starts now.
-                    c.phase_start_secs = Some(t);
-                    c.clear_pending();
-                    c.inversion_armed = false;
-                    c.lead_armed = false;
+                    c.let_inversion_pass(t);
                     c.released_since_secs = None;
                     c.alternating = true;
                     return None;
@@ -468,10 +465,7 @@ pub(crate) fn step(
                 if detected.is_some() && unheld {
                     // No held phase to re-reference: let the inversion pass, closed; the next
                     // phase starts now and must be held for its own inversion to count.
-                    c.phase_start_secs = Some(t);
-                    c.clear_pending();
-                    c.inversion_armed = false;
-                    c.lead_armed = false;
+                    c.let_inversion_pass(t);
                     c.held_since_secs = None;
                 } else if let Some(reason) = detected {
                     let since = *c.pending_since_secs.get_or_insert(t);
