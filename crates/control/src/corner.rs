@@ -299,12 +299,15 @@ impl CornerState {
     }
 
     /// Lets a detected inversion pass without re-referencing it, the valve closed: forgets it,
-    /// disarms the detectors, and starts the next closed phase at `time_secs`.
+    /// disarms the detectors, and starts the next closed phase at `time_secs`, which must be
+    /// held for its own inversion to count (`inversion_hold_secs`).
     pub(crate) fn let_inversion_pass(&mut self, time_secs: f64) {
         self.phase_start_secs = Some(time_secs);
         self.clear_pending();
         self.inversion_armed = false;
         self.lead_armed = false;
+        self.held_since_secs = None;
+        self.phase_held = false;
     }
 
     /// Opens the valve into `mode` (SOFT or INV_OPEN): t_sw = t.

@@ -466,7 +466,6 @@ pub(crate) fn step(
                     // No held phase to re-reference: let the inversion pass, closed; the next
                     // phase starts now and must be held for its own inversion to count.
                     c.let_inversion_pass(t);
-                    c.held_since_secs = None;
                 } else if let Some(reason) = detected {
                     let since = *c.pending_since_secs.get_or_insert(t);
                     let ready = dwell_ok && p.kick_within_cap(&k, s.stroke_m);
